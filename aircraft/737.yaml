@@ -1,6 +1,7 @@
 # The Boeing 737 of the jsbsim wheel, as the scenarios fly it (the default aircraft).
 # Numbers measured on jsbsim 1.3.3 (docs/jsbsim.md) or tuned on its flights.
 model: "737"                 # model folder in jsbsim.get_default_root_dir()/aircraft
+flightgear_aircraft: "737-300"  # shown by fgfs; get it with FlightGear's aircraft manager (Debian: c172p, ufo)
 cg_height_m: 1.125           # CG above the ground at rest, brakes on (3.69 ft)
 settled_pitch_deg: 0.45      # pitch at rest on the gear
 rotate_speed_mps: 74.6       # 145 kt: the manual's 70-90 m/s at lift-off

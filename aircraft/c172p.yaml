@@ -1,6 +1,7 @@
 # The Cessna 172P of the jsbsim wheel: the light aircraft of the scenarios.
 # Numbers measured on jsbsim 1.3.3 (docs/jsbsim.md) or tuned on its flights.
 model: "c172p"                # model folder in jsbsim.get_default_root_dir()/aircraft
+flightgear_aircraft: "c172p"  # the aircraft fgfs shows (ins_sim fly/replay --fgfs)
 cg_height_m: 1.329           # CG above the ground at rest, brakes on (4.36 ft)
 settled_pitch_deg: 2.43      # pitch at rest on the gear
 rotate_speed_mps: 28.3       # 55 kt

@@ -190,23 +190,39 @@ def _fly(args):
         raise InputError("fly", "give a scenario: a packaged name (see --list) or a .yaml file")
     if args.duration_s is not None and not 0.0 < args.duration_s < float("inf"):
         raise InputError("--duration-s", f"{args.duration_s:g} s: expected a positive flight time")
+    live = args.fgfs is not None or args.pilot != "scripted" or args.speed is not None
+    if live:
+        from ins_sim.live import session
+
+        session.check_live(args.pilot, args.fgfs, 1.0 if args.speed is None else args.speed)
     scenario = load_scenario(args.scenario, seed=args.seed)
     out = args.out if args.out is not None else runs.RUNS_DIR / scenario.name
     runs.check_run_target(out)
     show, close = (
         _progress_bar(sys.stderr)
-        if not args.quiet and sys.stderr.isatty()
+        if not args.quiet and sys.stderr.isatty() and not live
         else (None, lambda: None)
     )
     wall0 = time.perf_counter()
     try:
-        flown = api.fly(scenario, out, duration_s=args.duration_s, progress=show)
+        if live:
+            flight = session.fly_live(
+                scenario,
+                out,
+                fgfs=args.fgfs,
+                speed=1.0 if args.speed is None else args.speed,
+                pilot=args.pilot,
+                duration_s=args.duration_s,
+                say=lambda line: print(line, flush=True),
+            )
+        else:
+            flight = api.fly(scenario, out, duration_s=args.duration_s, progress=show).flight
     except (FlightError, FlightModelError) as exc:
         close()
         print(f"ins_sim: {args.scenario}: {exc}", file=sys.stderr)
         return 1
     close()
-    for line in flying.summary_lines(flown.flight, time.perf_counter() - wall0):
+    for line in flying.summary_lines(flight, time.perf_counter() - wall0):
         print(line)
     print(f"wrote {out}")
     return 0
@@ -229,7 +245,68 @@ def _add_fly(sub):
     )
     p.add_argument("--seed", type=int, help="random seed, over the scenario's")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_fgfs_flags(p, "stream the flight to FlightGear listening on [HOST:]PORT (UDP)")
+    p.add_argument(
+        "--pilot",
+        choices=("scripted", "fgfs", "keyboard"),
+        default="scripted",
+        help="who flies after the alignment: the scenario's phases (default), a person in "
+        "FlightGear's cockpit (with --fgfs), or a person at the keyboard panel",
+    )
     p.set_defaults(run=_fly)
+
+
+def _add_fgfs_flags(p, fgfs_help):
+    p.add_argument("--fgfs", metavar="[HOST:]PORT", help=fgfs_help)
+    p.add_argument(
+        "--speed",
+        type=float,
+        help="times real time (default 1; 0.3 to 1000): the pace of the flight shown or flown",
+    )
+
+
+def _replay(args):
+    from ins_sim.files import runs
+    from ins_sim.live import replay
+
+    if args.fgfs is None:
+        raise InputError("replay", "give --fgfs [HOST:]PORT: where FlightGear listens")
+    run_dir = runs.latest_run() if args.run_dir is None else args.run_dir
+    done = replay.replay(
+        run_dir,
+        args.fgfs,
+        speed=1.0 if args.speed is None else args.speed,
+        nav=args.nav,
+        say=lambda line: print(line, flush=True),
+    )
+    print(
+        f"replayed {done.path}: {done.packets} packets over {done.sim_s:.1f} s of flight "
+        f"in {done.wall_s:.1f} s"
+    )
+    return 0
+
+
+def _add_replay(sub):
+    p = sub.add_parser(
+        "replay", help="show a recorded run in FlightGear: its truth, or its navigation with --nav"
+    )
+    p.add_argument(
+        "run_dir",
+        nargs="?",
+        type=Path,
+        metavar="RUN",
+        help="run directory (default: the newest run under runs/)",
+    )
+    _add_fgfs_flags(p, "FlightGear listening on [HOST:]PORT (UDP); required")
+    p.add_argument(
+        "--nav",
+        nargs="?",
+        const="",
+        metavar="NAME",
+        help="replay the navigation result nav-NAME.csv (nav.csv without NAME) instead of the "
+        "truth: watch the inertial solution drift",
+    )
+    p.set_defaults(run=_replay)
 
 
 def _add_navigate(sub):
@@ -391,7 +468,15 @@ def _add_compare(sub):
     p.set_defaults(run=_compare)
 
 
-COMMANDS = [_add_fly, _add_navigate, _add_stationary, _add_corrupt, _add_compare, _add_study]
+COMMANDS = [
+    _add_fly,
+    _add_replay,
+    _add_navigate,
+    _add_stationary,
+    _add_corrupt,
+    _add_compare,
+    _add_study,
+]
 
 
 def build_parser():

@@ -17,6 +17,7 @@ LAYERS = {
     "flight": 3,
     "scoring": 3,
     "report": 4,
+    "live": 4,
     "studies": 5,
     "api": 5,
     "cli": 6,

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ins_sim.files import packaged
+from ins_sim.files import checks, packaged
 from ins_sim.files.yaml_keys import load_mapping
 
 
@@ -57,6 +57,8 @@ class Aircraft:
     lever_arm_m: tuple
     gains: Gains
     path: Path
+    flightgear_aircraft: str = "ufo"
+    """The aircraft FlightGear shows for this one (``fgfs --aircraft=``; docs/flightgear.md)."""
 
 
 def load_aircraft(name_or_path, relative_to=None):
@@ -92,6 +94,11 @@ def load_aircraft(name_or_path, relative_to=None):
         lever_arm_m=s.vector("lever_arm_m", "m", default=(0.0, 0.0, 0.0)),
         gains=gains,
         path=path,
+        flightgear_aircraft=checks.check_name(
+            s.text("flightgear_aircraft", default="ufo"),
+            path,
+            "key flightgear_aircraft: FlightGear's aircraft name",
+        ),
     )
     s.done()
     return aircraft

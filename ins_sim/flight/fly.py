@@ -7,6 +7,11 @@ lever arm), the point the log describes and the navigator rebuilds. JSBSim steps
 JSBSIM_RATE_HZ; the state is read at every IMU sample
 t_k = settle_s + k / rate_hz (counted in frames, not from JSBSim's accumulated time), and
 the log (imu_synth) and the truth (truth) are made from those states at the end, vectorised.
+
+A live session (ins_sim.live) may join the loop: it sees every state (to stream it to
+FlightGear, pace the loop to real time, draw a panel), may end the flight, and may give the
+pilot that flies after the alignment (a person's controls, flight.hand). It never touches
+the flight model during the alignment, so a flight's files are the same with or without it.
 """
 
 import math
@@ -49,9 +54,13 @@ class Flight:
     duration_s: float | None
     wall_s: float
     jsbsim_version: str
+    pilot: str = "scripted"
+    end: dict | None = None
+    """How a hand-flown run ended: {"reason": "quit" | "duration" | "crash", "t_s", "problem"}
+    (None for a scripted flight, which either completes or raises FlightError)."""
 
 
-def fly(scenario, duration_s=None, progress=None):
+def fly(scenario, duration_s=None, progress=None, live=None):
     """Fly a scenario in JSBSim and make its truth and ideal IMU log.
 
     Parameters
@@ -63,6 +72,13 @@ def fly(scenario, duration_s=None, progress=None):
     progress : callable or None
         progress(t_s, phase_name, phase_number, n_phases), called every PROGRESS_EVERY_S
         simulated seconds.
+    live : object or None
+        A live session: ``live.begin(fdm, dt_s)`` after the settling returns the pilot that
+        flies after the alignment (None: the scripted Pilot of the scenario's phases);
+        ``live.sample(state, t_s)`` at every sample returns why a hand-flown flight ends
+        there (a non-empty string), else None. A pilot with ``keeps_crash``
+        (flight.hand.HandPilot) ends the flight at a FlightError after the alignment instead
+        of raising it, and the Flight's ``end`` says how it ended.
 
     Returns
     -------
@@ -87,7 +103,10 @@ def fly(scenario, duration_s=None, progress=None):
     )
     if not fdm.run(int(round(scenario.settle_s * JSBSIM_RATE_HZ))):
         raise FlightError("settling", scenario.settle_s, "JSBSim stopped")
-    pilot = Pilot(ac, scenario.phases, fdm, dt_s)
+    pilot = live.begin(fdm, dt_s) if live is not None else None
+    if pilot is None:
+        pilot = Pilot(ac, scenario.phases, fdm, dt_s)
+    sample = live.sample if live is not None else None
     n_align = int(round(scenario.align_s * rate_hz))
     last = None if duration_s is None else n_align + int(round(duration_s * rate_hz))
     every = int(round(PROGRESS_EVERY_S * rate_hz))
@@ -96,28 +115,43 @@ def fly(scenario, duration_s=None, progress=None):
     read, extend, run, step = fdm.read, buffer.extend, fdm.run, pilot.step
     alt = FIELD["alt_m"]
     k = 0
-    while True:
-        t_s = scenario.settle_s + k * dt_s
-        state = read()
-        extend(state)
-        finished = k >= n_align and step(state, t_s)
-        phase_of.append(pilot.index)
-        if finished or k == last:
-            break
-        if k == n_align - 1 and state[alt] != state[alt]:
-            raise FlightError("alignment", t_s, "the flight model's state is NaN")
-        if not run(steps):
-            raise FlightError(pilot.phase_name, t_s, "JSBSim stopped")
-        k += 1
-        if progress is not None and k % every == 0:
-            progress(t_s, pilot.phase_name, pilot.index + 1, len(scenario.phases))
+    end = None
+    try:
+        while True:
+            t_s = scenario.settle_s + k * dt_s
+            state = read()
+            extend(state)
+            stop = sample(state, t_s) if sample is not None else None
+            finished = bool(stop) or (k >= n_align and step(state, t_s))
+            phase_of.append(pilot.index)
+            if finished or k == last:
+                end = (
+                    _end("quit", t_s, stop)
+                    if stop
+                    else _end("duration" if k == last else "done", t_s)
+                )
+                break
+            if k == n_align - 1 and state[alt] != state[alt]:
+                raise FlightError("alignment", t_s, "the flight model's state is NaN")
+            if not run(steps):
+                raise FlightError(pilot.phase_name, t_s, "JSBSim stopped")
+            k += 1
+            if progress is not None and k % every == 0:
+                progress(t_s, pilot.phase_name, pilot.index + 1, len(pilot.phase_names))
+    except FlightError as exc:
+        if not pilot.keeps_crash or k < n_align:
+            raise
+        end = _end("crash", exc.t_s, exc.problem)
     states = np.frombuffer(buffer, dtype=np.float64).reshape(-1, len(FIELDS))
+    if end is not None and end["reason"] == "crash" and np.isnan(states[-1]).any():
+        states = states[:-1]  # the flight model's last state is NaN: the run ends before it
+    if len(states) < 2:
+        raise FlightError(pilot.phase_name, t_s, "the flight ended before its first sample")
     t = scenario.settle_s + np.arange(len(states)) * dt_s
     log = _ideal_log(states, t, dt_s, scenario.imu.lever_arm_m)
-    names = np.asarray(["alignment"] + [p.name for p in scenario.phases], dtype=object)
-    frame = truth.truth_frame(
-        states[:-1], t[:-1], names[np.asarray(phase_of[:-1]) + 1], scenario.imu.lever_arm_m
-    )
+    names = np.asarray(["alignment", *pilot.phase_names], dtype=object)
+    phases = np.asarray(phase_of[: len(states) - 1], dtype=np.int64)
+    frame = truth.truth_frame(states[:-1], t[:-1], names[phases + 1], scenario.imu.lever_arm_m)
     return Flight(
         scenario=scenario,
         states=states,
@@ -129,7 +163,13 @@ def fly(scenario, duration_s=None, progress=None):
         duration_s=duration_s,
         wall_s=time.perf_counter() - wall0,
         jsbsim_version=jsbsim_fdm.version(),
+        pilot=pilot.name,
+        end=end if pilot.keeps_crash else None,
     )
+
+
+def _end(reason, t_s, problem=""):
+    return {"reason": reason, "t_s": round(t_s, 4), "problem": problem}
 
 
 def write_flight(flight, out_dir):
@@ -146,6 +186,8 @@ def write_flight(flight, out_dir):
     if corrupted:
         settings["sensor_errors"] = {name: entry for name, _, entry in corrupted}
     extra = [(runs.corrupted_name(name), log) for name, log, _ in corrupted]
+    if flight.end is not None:
+        settings.update(pilot=flight.pilot, end=flight.end)
     runs.write_run(out_dir, flight.log, flight.truth, settings, extra)
 
 
@@ -193,6 +235,14 @@ def summary_lines(flight, wall_s):
         f"alt {last['alt_m']:.1f} m, heading {last['heading_deg']:.1f} deg, {last['vc_mps']:.1f} "
         "m/s"
     )
+    if flight.end is not None:
+        end = flight.end
+        why = {"quit": "the pilot ended it", "duration": "its duration", "crash": "a crash"}
+        lines.append(
+            f"flown by hand ({flight.pilot}); ended at t = {end['t_s']:.2f} s by "
+            f"{why.get(end['reason'], end['reason'])}"
+            + (f": {end['problem']}" if end["problem"] else "")
+        )
     ratio = sim_s / wall_s if wall_s > 0 else math.inf
     lines.append(f"wall time {wall_s:.2f} s, {ratio:.0f} times real time")
     return lines

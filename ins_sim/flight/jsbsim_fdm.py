@@ -70,6 +70,25 @@ def columns(states, *names):
     return states[:, [FIELD[name] for name in names]]
 
 
+COCKPIT = (
+    # (name, JSBSim property): what FlightGear and the keyboard panel show of the model
+    ("elevator", "fcs/elevator-pos-norm"),
+    ("left_aileron", "fcs/left-aileron-pos-norm"),
+    ("right_aileron", "fcs/right-aileron-pos-norm"),
+    ("rudder", "fcs/rudder-pos-norm"),
+    ("flaps", "fcs/flap-pos-norm"),
+    ("elevator_deg", "fcs/elevator-pos-deg"),
+    ("aileron_deg", "fcs/left-aileron-pos-deg"),
+    ("rudder_deg", "fcs/rudder-pos-deg"),
+    ("flaps_deg", "fcs/flap-pos-deg"),
+    ("throttle", "fcs/throttle-pos-norm"),
+    ("engine_rpm", "propulsion/engine/engine-rpm"),
+    ("gear", "gear/gear-pos-norm"),
+)
+"""Surface positions (normalised, and in degrees: positive elevator trailing edge down, nose
+down; positive rudder yaws left), the first engine's throttle position and its speed (rev/min;
+0 for a model without one), the gear's position (1 down), read only when shown
+(``Fdm.cockpit``)."""
 BRAKES = ("fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm")
 THROTTLE = "fcs/throttle-cmd-norm"
 MAX_ENGINES = 16
@@ -145,6 +164,11 @@ class Fdm:
         self._flaps = node(FLAPS).set_double_value
         self._gear = node(GEAR).set_double_value if GEAR in catalog else None
         self._run = self.exec.run
+        self.engines = len(throttles)
+        self._cockpit = [
+            (name, node(p).get_double_value if p in catalog else (lambda: 0.0))
+            for name, p in COCKPIT
+        ]
 
     def start(self, lat_deg, lon_deg, elevation_m, heading_deg, cg_height_m, theta_deg):
         """Place the aircraft at rest on the ground, engines running at idle, brakes on.
@@ -172,6 +196,10 @@ class Fdm:
     def read(self):
         """The state now, as a list in FIELDS order (SI, the manual's axes)."""
         return [g() * s for g, s in zip(self._getters, self._scales)]
+
+    def cockpit(self):
+        """{name: value} of COCKPIT now; reading changes nothing in the flight."""
+        return {name: get() for name, get in self._cockpit}
 
     def run(self, steps):
         """Advance ``steps`` JSBSim steps of 1/JSBSIM_RATE_HZ s; False if JSBSim stopped."""

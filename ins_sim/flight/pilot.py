@@ -49,6 +49,29 @@ class FlightError(RuntimeError):
         super().__init__(f"phase {phase!r} at t = {t_s:.2f} s: {problem}")
 
 
+class Liftoff:
+    """The lift-off of a flight: the wheels off the ground for AIRBORNE_S (a bounce is not a
+    lift-off); its time and calibrated airspeed are those of the moment the wheels left."""
+
+    def __init__(self):
+        self.airborne = False
+        self.t_s = None
+        self.speed_mps = None
+        self._off_ground_since = None
+
+    def update(self, s, t_s):
+        """Watch one state ``s`` at t_s; True if a wheel is on the ground."""
+        if s[WOW] < 0.5:
+            if self._off_ground_since is None:
+                self._off_ground_since = (t_s, s[VC])
+            if not self.airborne and t_s - self._off_ground_since[0] >= AIRBORNE_S:
+                self.airborne = True
+                self.t_s, self.speed_mps = self._off_ground_since
+            return False
+        self._off_ground_since = None
+        return True
+
+
 def _clip(x, low, high):
     return low if x < low else high if x > high else x
 
@@ -69,10 +92,7 @@ class Pilot:
         self.dt_s = dt_s
         self.index = -1
         self.phase_starts = []
-        self.liftoff_s = None
-        self.liftoff_speed_mps = None
-        self.airborne = False
-        self._off_ground_since = None
+        self.liftoff = Liftoff()
         self._flaps_out = False
         self._gear_down = True
         self._heading_rad = None
@@ -81,10 +101,35 @@ class Pilot:
         self.heading_hold_rad = None
         self.throttle_now = 0.0
 
+    name = "scripted"
+    """The pilot recorded in run.json (a scripted run records none)."""
+    keeps_crash = False
+    """A failed scripted flight writes nothing (fly.fly raises FlightError)."""
+
     @property
     def phase_name(self):
         """Name of the phase being flown ('alignment' before the first)."""
         return self.phases[self.index].name if self.index >= 0 else "alignment"
+
+    @property
+    def phase_names(self):
+        """Names of the phases, in order (the truth's phase column after 'alignment')."""
+        return tuple(p.name for p in self.phases)
+
+    @property
+    def airborne(self):
+        """True once the aircraft has lifted off."""
+        return self.liftoff.airborne
+
+    @property
+    def liftoff_s(self):
+        """Lift-off time, s (None before)."""
+        return self.liftoff.t_s
+
+    @property
+    def liftoff_speed_mps(self):
+        """Calibrated airspeed at lift-off, m/s (None before)."""
+        return self.liftoff.speed_mps
 
     def step(self, s, t_s):
         """Fly one sample from state ``s`` at time t_s; True when the last phase is done."""
@@ -154,16 +199,8 @@ class Pilot:
         name = self.phase_name
         if not (s[ALT] == s[ALT] and s[THETA] == s[THETA] and s[VC] == s[VC]):
             raise FlightError(name, t_s, "the flight model's state is NaN")
-        if s[WOW] < 0.5:
-            if self._off_ground_since is None:
-                self._off_ground_since = (t_s, s[VC])
-            if not self.airborne and t_s - self._off_ground_since[0] >= AIRBORNE_S:
-                self.airborne = True
-                self.liftoff_s, self.liftoff_speed_mps = self._off_ground_since
-        else:
-            self._off_ground_since = None
-            if self.airborne:
-                raise FlightError(name, t_s, f"ground contact at {s[VC]:.1f} m/s after lift-off")
+        if self.liftoff.update(s, t_s) and self.airborne:
+            raise FlightError(name, t_s, f"ground contact at {s[VC]:.1f} m/s after lift-off")
         if self.airborne:
             if self._gear_down and s[AGL] > ac.gear_up_agl_m:
                 self.fdm.gear(False)

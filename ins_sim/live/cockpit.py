@@ -1,0 +1,89 @@
+"""FlightGear as the cockpit: the person flies with FlightGear's keyboard, joystick or mouse,
+FlightGear sends its controls back (FGNetCtrls, native.read_ctrls), and they become the
+flight model's (flight.hand.Controls).
+
+Signs (docs/flightgear.md): FlightGear's elevator, aileron, throttle and flaps are JSBSim's
+commands as they are; its rudder is positive for the right pedal, JSBSim's for a yaw to the
+left, so it changes sign (FlightGear's own JSBSim interface does the same). The brakes are
+the strongest of the left pedal, the right pedal and the parking brake, on every wheel.
+
+Before the flight starts the cockpit waits for FlightGear's first controls packet, while the
+aircraft's settled state goes to FlightGear every WAIT_PACKET_S so that it has a position to
+show (FlightGear left without packets may crash). During the flight, FlightGear silent for
+``lost_s`` of wall time means it has quit: the run ends there.
+"""
+
+import time
+
+from ins_sim.flight.hand import Controls
+from ins_sim.flight.pilot import FlightError
+
+CONTROLS_LOST_S = 10.0
+"""FlightGear silent this long has quit (it sends at its frame rate, which drops to one frame
+a second or less while it loads scenery in software rendering)."""
+WAIT_PACKET_S = 0.02
+"""Interval of the packets of the settled aircraft while waiting for FlightGear."""
+WAIT_MESSAGE_EVERY_S = 15.0
+
+
+def controls_of(net):
+    """flight.hand.Controls of FlightGear's controls ``net`` (native.NetControls)."""
+    return Controls(
+        elevator=net.elevator,
+        aileron=net.aileron,
+        rudder=-net.rudder,
+        throttle=net.throttle,
+        brakes=max(net.brake_left, net.brake_right, net.brake_parking),
+        flaps=net.flaps,
+        gear_down=net.gear_down,
+    )
+
+
+class FlightGearCockpit:
+    """The person's controls from FlightGear (a link.ControlsReceiver); ``lost_s`` of silence
+    ends the run."""
+
+    name = "fgfs"
+
+    def __init__(self, receiver, lost_s=CONTROLS_LOST_S, clock=time.monotonic):
+        self.receiver = receiver
+        self.lost_s = lost_s
+        self.clock = clock
+        self._last_packet_s = None
+        self._controls = Controls()
+
+    def begin(self, fdm, send_state, stopped, say):
+        """Wait for FlightGear's first controls, calling send_state() every WAIT_PACKET_S;
+        FlightError if ``stopped()`` (Ctrl-C) first. ``fdm`` is not needed here."""
+        address = self.receiver.address
+        say(
+            f"waiting for FlightGear's controls on {address.local}:{address.controls_port} "
+            "(start fgfs as above)"
+        )
+        waited_s = 0.0
+        while not self.receiver.poll():
+            if stopped():
+                raise FlightError("alignment", 0.0, "stopped before FlightGear answered")
+            send_state()
+            time.sleep(WAIT_PACKET_S)
+            waited_s += WAIT_PACKET_S
+            if waited_s >= WAIT_MESSAGE_EVERY_S:
+                say("still waiting for FlightGear's controls")
+                waited_s = 0.0
+        self._last_packet_s = self.clock()
+        self._controls = controls_of(self.receiver.latest)
+        say("FlightGear answered")
+
+    def controls(self):
+        """The person's latest controls (flight.hand.Controls)."""
+        return self._controls
+
+    def tick(self, state, t_s):
+        """Read FlightGear's packets; the reason to end the run if it has gone quiet."""
+        now = self.clock()
+        if self.receiver.poll():
+            self._last_packet_s = now
+            self._controls = controls_of(self.receiver.latest)
+        elif now - self._last_packet_s > self.lost_s:
+            return f"FlightGear sent no controls for {self.lost_s:g} s (it has quit)"
+        return None

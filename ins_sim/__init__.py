@@ -39,7 +39,8 @@ Layout (imports go one way, bottom to top; tests/test_layout.py enforces it)
     nav                            Earth, attitude, alignment, the navigator, vertical loops
     sensors                        sensor-error model, presets, altimeter, Allan deviation
     flight | scoring               JSBSim flights and their truth | errors against truth
-    report                         text tables, the HTML report, plots, result files
+    report | live                  text tables, the HTML report, plots, result files |
+                                   FlightGear and the keyboard: live flights, replays
     studies, api, cli              the manual's study tasks; the front door; the commands
 
 ``files`` is usable from every layer; ``flight`` and ``scoring`` do not import each other;

@@ -2,16 +2,17 @@
 headless (Xvfb, a D-Bus session, its own HOME), fed by ``replay`` and then flown with
 ``fly --pilot fgfs``, watched through its property server (telnet).
 
-Compared with: the aircraft at rest (throttle and elevator set in FlightGear's property tree
-move the project's aircraft down the runway, and FlightGear shows it there), and the run's
-truth.csv (the position FlightGear reports while ``replay`` streams lies on the truth track).
+Compared with: the run's truth.csv (the position FlightGear reports while ``replay`` streams
+lies on the truth track), and the aircraft at rest (throttle and elevator set in FlightGear's
+property tree move the project's aircraft down the runway, and FlightGear shows it there).
 A screenshot of the 3D window is saved (xwd, decoded here); INS_SIM_SCREENSHOT=PATH copies
 it there (the README's docs/flightgear.png).
 
-Order matters: fgfs left without packets after it answers may crash, and its property
-server stalls while it loads scenery. So the hand-flown run starts the moment fgfs answers
-(it streams the aircraft at rest while it waits for FlightGear's controls), its alignment at
-HAND_SPEED gives fgfs time to load its scenery, and the replay follows it at once.
+Order matters: fgfs left without packets after it starts may crash, and while it loads its
+scenery without a graphics card its main loop (its property server, its controls packets)
+stalls for up to half a minute at a time. So the replay starts the moment fgfs listens,
+its 180 s of alignment at REPLAY_SPEED feeding fgfs while it loads; the hand-flown run
+follows the replay at once, when fgfs runs smoothly.
 """
 
 import os
@@ -53,12 +54,34 @@ HOME = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "ins_sim
 PROPERTY_TIMEOUT_S = 60.0
 """fgfs answers its property server between frames; a frame can take many seconds while it
 loads scenery without a graphics card."""
-HAND_SPEED = 3.0
-"""The hand-flown run's pace: 60 s of alignment for fgfs to load Keflavik's scenery."""
+REPLAY_SPEED = 1.5
+"""The replay's pace: 120 s at rest on the threshold while fgfs loads its scenery."""
+SHOT_AGL_M = 40.0
+"""The screenshot is taken once FlightGear shows the aircraft this high over the runway."""
+C172P_TAKEOFF = (
+    ("/sim/model/c172p/brake-parking", 0),
+    ("/sim/model/c172p/securing/chock", 0),
+    ("/sim/model/c172p/securing/chock-visible", 0),
+    ("/controls/engines/current-engine/throttle", 1.0),
+    ("/controls/flight/elevator", -0.1),
+)
+"""Brakes off, full throttle, a little nose-up elevator, as FlightGear's c172p takes them: its
+parking brake is /sim/model/c172p/brake-parking (or the chocks), which its systems copy to
+/controls/gear/brake-parking; its throttle lever is /controls/engines/current-engine/throttle,
+copied to /controls/engines/engine/throttle (a value set there directly is overwritten)."""
+HAND_SPEED = 5.0
+"""The hand-flown run's pace (36 s of alignment)."""
 ON_TRACK_M = 15.0
 """FlightGear reports the position of the last packet it has read: within one packet of the
 track's rows at 10x (0.17 s of flight, 8.5 m at 50 m/s) plus its frame's lag."""
 WIDTH, HEIGHT = 1024, 768
+NO_SHADERS = (
+    "--prop:/sim/rendering/shader-effects=false",
+    "--prop:/sim/rendering/shaders/quality-level=0",
+)
+"""Without a graphics card Mesa's llvmpipe compiles FlightGear's shaders with LLVM, and that
+crashes fgfs (SIGSEGV in free() under llvm::VectorType::get, measured with gdb on Mesa with
+LLVM 15) within one to three minutes, packets or none; without shader effects it runs."""
 
 
 class PropertyServer:
@@ -69,20 +92,39 @@ class PropertyServer:
         self.buffer = b""
 
     def _line(self):
+        """The next line; the prompt "/> ", which ends each answer without a newline, is a
+        line of its own."""
         while b"\n" not in self.buffer:
             chunk = self.socket.recv(4096)
             if not chunk:
                 raise ConnectionError("FlightGear closed its property server")
-            self.buffer += chunk
+            self.buffer = (self.buffer + chunk).replace(b"/> ", b"/>\n")
         line, _, self.buffer = self.buffer.partition(b"\n")
         return line.decode(errors="replace").strip()
 
     def get(self, prop):
+        """The value of ``prop`` as text; answers to earlier, timed-out questions are skipped
+        (each answer names its property: ``/a/b = '1.5' (double)``)."""
         self.socket.sendall(f"get {prop}\r\n".encode())
+        answer = re.compile(rf"{re.escape(prop)}\s*=\s*'([^']*)'")
         while True:
-            found = re.search(r"=\s*'([^']*)'", self._line())
+            found = answer.search(self._line())
             if found:
                 return found.group(1)
+
+    def ls(self, folder):
+        """{name: text} of the values in ``folder``, read in one answer (one frame)."""
+        self.socket.sendall(f"ls {folder}\r\n".encode())
+        values = {}
+        while True:
+            line = self._line()
+            if line.startswith("/>"):
+                if values:
+                    return values
+                continue
+            found = re.match(r"([\w-]+)\s*=\s*'([^']*)'", line)
+            if found:
+                values[found.group(1)] = found.group(2)
 
     def set(self, prop, value):
         self.socket.sendall(f"set {prop} {value}\r\n".encode())
@@ -122,9 +164,9 @@ def read_xwd(path):
 @pytest.fixture(scope="module")
 def flightgear(tmp_path_factory):
     """A headless fgfs reading FDM packets on a port, sending its controls to port + 1, its
-    property server on a third, and the hand-flown run started the moment it answers;
-    yields (fdm port, PropertyServer, X display, the hand-flown run's process and folder)."""
-    flown("bikf-circuit")  # the replay's run, flown before fgfs starts
+    property server on a third, and the replay of bikf-circuit started the moment it listens;
+    yields (fdm port, PropertyServer, X display, the replay's process)."""
+    _, run_dir = flown("bikf-circuit")  # flown before fgfs starts
     tmp = tmp_path_factory.mktemp("fgfs")
     HOME.mkdir(parents=True, exist_ok=True)
     (HOME / ".fgfs" / "fgfs_lock.pid").unlink(missing_ok=True)
@@ -139,7 +181,7 @@ def flightgear(tmp_path_factory):
         start_new_session=True,
     )
     log = tmp / "fgfs.log"
-    fgfs = hand = None
+    fgfs = replay = None
     try:
         time.sleep(1.0)
         fgfs = subprocess.Popen(
@@ -160,6 +202,7 @@ def flightgear(tmp_path_factory):
                 "--disable-real-weather-fetch",
                 "--disable-sound",
                 f"--geometry={WIDTH}x{HEIGHT}",
+                *NO_SHADERS,
             ],
             env=env,
             stdout=log.open("w"),
@@ -167,35 +210,31 @@ def flightgear(tmp_path_factory):
             start_new_session=True,
         )
         deadline = time.monotonic() + ANSWER_S
-        while True:
+        while True:  # its property server listens: start streaming
             assert fgfs.poll() is None, f"fgfs exited ({fgfs.returncode}); see {log}"
             try:
                 with socket.create_connection(("127.0.0.1", telnet), timeout=1.0):
                     break
             except OSError:
-                assert time.monotonic() < deadline, f"fgfs never answered; see {log}"
+                assert time.monotonic() < deadline, f"fgfs never listened; see {log}"
                 time.sleep(0.5)
-        hand_dir = tmp / "hand"
-        hand = _ins_sim(
-            "fly",
-            str(BIKF),
-            "--pilot",
-            "fgfs",
-            "--fgfs",
-            str(port),
-            "--speed",
-            f"{HAND_SPEED:g}",
-            "--duration-s",
-            "14",
-            "--out",
-            str(hand_dir),
+        replay = _ins_sim(
+            "replay", str(run_dir), "--fgfs", str(port), "--speed", f"{REPLAY_SPEED:g}"
         )
         server = PropertyServer(telnet)
-        yield port, server, display, hand, hand_dir
+        while True:  # it listens long before it answers
+            try:
+                server.get("/sim/time/elapsed-sec")
+                break
+            except TimeoutError:
+                assert fgfs.poll() is None, f"fgfs exited ({fgfs.returncode}); see {log}"
+                assert replay.poll() is None, "fgfs answered only after the replay"
+                assert time.monotonic() < deadline, f"fgfs never answered; see {log}"
+        yield port, server, display, replay
         server.close()
     finally:
-        if hand is not None and hand.poll() is None:
-            hand.kill()
+        if replay is not None and replay.poll() is None:
+            replay.kill()
         for process in (fgfs, xvfb):  # session leaders: their group holds fgfs, dbus-daemon
             if process is not None:
                 _end_group(process)
@@ -225,10 +264,12 @@ def _ins_sim(*args):
 
 
 def _position(server):
+    """FlightGear's position (lat, lon deg, alt m), its three values of one frame."""
+    p = server.ls("/position")
     return (
-        float(server.get("/position/latitude-deg")),
-        float(server.get("/position/longitude-deg")),
-        float(server.get("/position/altitude-ft")) * 0.3048,
+        float(p["latitude-deg"]),
+        float(p["longitude-deg"]),
+        float(p["altitude-ft"]) * 0.3048,
     )
 
 
@@ -243,60 +284,79 @@ def _screenshot(display, path):
     subprocess.run(["xwd", "-root", "-silent", "-display", display, "-out", str(path)], check=True)
 
 
-def test_flightgear_flies_the_projects_aircraft_and_shows_a_replay(flightgear, tmp_path):
-    port, server, display, hand, hand_dir = flightgear
-    server.set("/sim/current-view/view-number", 1)  # the helicopter view, from outside
-    for prop in ("brake-parking", "brake-left", "brake-right"):
-        server.set(f"/controls/gear/{prop}", 0)
-    server.set("/controls/engines/engine/throttle", 1.0)
-    server.set("/controls/flight/elevator", -0.1)
-    hand_output = hand.communicate(timeout=900)[0]
-    assert hand.returncode == 0, hand_output
+def _try_position(server):
+    """FlightGear's position, None if its property server stalls past its timeout."""
+    try:
+        return _position(server)
+    except TimeoutError:
+        return None
+
+
+def test_flightgear_shows_a_replay_and_flies_the_projects_aircraft(flightgear, tmp_path):
+    port, server, display, replay = flightgear
     _, run_dir = flown("bikf-circuit")
-    replay = _ins_sim("replay", str(run_dir), "--fgfs", str(port), "--speed", "10")
-    rolled = _position(server)
+    truth = tables.read_csv(run_dir / "truth.csv")
+    server.set("/sim/current-view/view-number", 1)  # the helicopter view, from outside
     reported = []
     shot = tmp_path / "flightgear.xwd"
-    try:
-        started = time.monotonic()
-        while replay.poll() is None:
-            reported.append((time.monotonic() - started, _position(server)))
-            if not shot.exists() and time.monotonic() - started > 24.0:  # climbing out
+    while replay.poll() is None:
+        position = _try_position(server)
+        if position is not None:
+            reported.append(position)
+            climbing = position[2] > truth["alt_m"].iloc[0] + SHOT_AGL_M
+            if climbing and not shot.exists():
                 _screenshot(display, shot)
-            time.sleep(1.0)
-        output = replay.communicate()[0]
-    finally:
-        if replay.poll() is None:
-            replay.kill()
+        time.sleep(1.0)
+    output = replay.communicate()[0]
     assert replay.returncode == 0, output
 
+    hand_dir = tmp_path / "hand"
+    hand = _ins_sim(
+        "fly",
+        str(BIKF),
+        "--pilot",
+        "fgfs",
+        "--fgfs",
+        str(port),
+        "--speed",
+        f"{HAND_SPEED:g}",
+        "--duration-s",
+        "14",
+        "--out",
+        str(hand_dir),
+    )
+    try:
+        for prop, value in C172P_TAKEOFF:
+            server.set(prop, value)
+        hand_output = hand.communicate(timeout=600)[0]
+    finally:
+        if hand.poll() is None:
+            hand.kill()
+    rolled = _position(server)
+    print(output)
+    print(hand_output)
+
+    print("FlightGear's position during the replay (lat, lon deg, alt m, off the track m):")
+    off_track = [_distance_m(p, truth).min() for p in reported]
+    for p, off in zip(reported, off_track):
+        print(f"  {p[0]:.7f} {p[1]:.7f} {p[2]:8.2f} {off:7.2f}")
+    assert len(reported) >= 5 and max(off_track) < ON_TRACK_M, off_track
+    assert max(_distance_m(p, truth[:1]).min() for p in reported) > 1000.0, "it followed"
+
+    assert hand.returncode == 0, hand_output
     settings = tables.read_json(hand_dir / "run.json")
     hand_truth = tables.read_csv(hand_dir / "truth.csv")
     start = hand_truth.iloc[:1]
     last = hand_truth.iloc[-1]
     run_m = _distance_m((last["lat_deg"], last["lon_deg"], last["alt_m"]), start)[0]
-    print(hand_output)
     print(
         f"hand-flown: {run_m:.1f} m down the runway at {last['vc_mps']:.1f} m/s; FlightGear "
-        f"showed the aircraft {_distance_m(rolled, start)[0]:.1f} m from the threshold"
+        f"showed the aircraft {_distance_m(rolled, start)[0]:.1f} m from the threshold; "
+        f"end {settings['end']}"
     )
     assert settings["pilot"] == "fgfs" and settings["end"]["reason"] == "duration", settings
     assert run_m > 100.0 and last["vc_mps"] > 15.0
     assert _distance_m(rolled, start)[0] > 100.0, "FlightGear showed the roll"
-
-    truth = tables.read_csv(run_dir / "truth.csv")
-    print(output)
-    print(
-        "FlightGear reported during the replay (s after its start, lat, lon, alt m, off track m):"
-    )
-    for t_s, position in reported:
-        print(
-            f"  {t_s:6.1f} {position[0]:.7f} {position[1]:.7f} {position[2]:8.2f} "
-            f"{_distance_m(position, truth).min():7.2f}"
-        )
-    off_track = [_distance_m(p, truth).min() for _, p in reported]
-    assert len(reported) >= 5 and max(off_track) < ON_TRACK_M, off_track
-    assert max(_distance_m(p, truth[:1]).min() for _, p in reported) > 1000.0, "it followed"
 
     image = read_xwd(shot)
     png = tmp_path / "flightgear.png"

@@ -8,8 +8,8 @@ left, so it changes sign (FlightGear's own JSBSim interface does the same). The 
 the strongest of the left pedal, the right pedal and the parking brake, on every wheel.
 
 Before the flight starts the cockpit waits for FlightGear's first controls packet, while the
-aircraft's settled state goes to FlightGear every WAIT_PACKET_S so that it has a position to
-show (FlightGear left without packets may crash). During the flight, FlightGear silent for
+aircraft's settled state goes to FlightGear every WAIT_PACKET_S, so that it shows the aircraft
+on its runway from its first frame. During the flight, FlightGear silent for
 ``lost_s`` of wall time means it has quit: the run ends there.
 """
 

@@ -164,6 +164,13 @@ def fgfs_command(aircraft, address, start=None, controls=False):
     return words
 
 
+NO_GPU_HINT = (
+    "(without a graphics card add --prop:/sim/rendering/shader-effects=false: software "
+    "OpenGL crashes compiling FlightGear's shaders)"
+)
+"""Printed under the command line (docs/flightgear.md, headless FlightGear)."""
+
+
 def shown_command(words):
     """A command line as a shell would take it."""
     return " ".join(shlex.quote(w) for w in words)

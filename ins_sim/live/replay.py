@@ -111,6 +111,7 @@ def replay(run_dir, fgfs, *, speed=1.0, nav=None, say=print):
     command = link.fgfs_command(flightgear_aircraft(settings), address, start)
     say(f"replaying {path} to FlightGear at {address}, {speed:g} times real time; start it with:")
     say(f"  {link.shown_command(command)}")
+    say(link.NO_GPU_HINT)
     every = pacing.samples_per_packet(rate_hz, speed)
     rows = list(range(0, len(t), every))
     if rows[-1] != len(t) - 1:

@@ -159,7 +159,7 @@ def fly_live(
                 controls=pilot == "fgfs",
             )
             say(f"showing the flight in FlightGear at {address}, {speed:g} times real time;")
-            say(f"start FlightGear with:\n  {link.shown_command(command)}")
+            say(f"start FlightGear with:\n  {link.shown_command(command)}\n{link.NO_GPU_HINT}")
         if pilot == "keyboard":
             title = f"{scenario.name} ({scenario.aircraft.name}), flown from the keyboard"
             flight = keyboard.with_panel(

@@ -39,7 +39,8 @@ Layout (imports go one way, bottom to top; tests/test_layout.py enforces it)
     nav                            Earth, attitude, alignment, the navigators, vertical loops
     sensors                        sensor-error model, presets, altimeter, Allan deviation
     flight | scoring               JSBSim flights and their truth | errors against truth
-    report                         text tables, the HTML report, plots, result files, KML/GPX
+    report | live                  text tables, the HTML report, plots, result files, KML/GPX |
+                                   FlightGear and the keyboard: live flights, replays
     studies, practicum,            the manual's study tasks; the class's hand-outs and grades;
     montecarlo, api, cli           Monte Carlo on Dask with its covariance model and the Allan
                                    deviation of a log; the front door; the commands

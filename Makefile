@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench studies clean
+.PHONY: demo test test-flightgear lint bench studies clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -19,6 +19,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+
+# The real FlightGear, headless (needs fgfs, Xvfb, dbus-run-session, xwd); it remakes the
+# README's screenshot docs/flightgear.png.
+test-flightgear: $(STAMP)
+	INS_SIM_FLIGHTGEAR=1 INS_SIM_SCREENSHOT=docs/flightgear.png $(BIN)/python -m pytest -q -rs -s tests/test_flightgear.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

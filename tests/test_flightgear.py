@@ -6,7 +6,8 @@ Compared with: the run's truth.csv (the position FlightGear reports while ``repl
 lies on the truth track), and the aircraft at rest (throttle and elevator set in FlightGear's
 property tree move the project's aircraft down the runway, and FlightGear shows it there).
 A screenshot of the 3D window is saved (xwd, decoded here); INS_SIM_SCREENSHOT=PATH copies
-it there (the README's docs/flightgear.png).
+it there (the README's docs/flightgear.png). It runs only with INS_SIM_FLIGHTGEAR=1 (``make
+test-flightgear``), not in ``make test``: it needs the machine to itself.
 
 Order matters: fgfs left without packets after it starts may crash, and while it loads its
 scenery without a graphics card its main loop (its property server, its controls packets)
@@ -42,6 +43,12 @@ pytestmark = [
         reason="FlightGear is not installed here (needs "
         + ", ".join(t for t, found in TOOLS.items() if not found)
         + "; apt-get install flightgear xvfb dbus x11-apps)",
+    ),
+    pytest.mark.skipif(
+        os.environ.get("INS_SIM_FLIGHTGEAR") != "1",
+        reason="the real FlightGear runs only when asked (make test-flightgear): about 5 minutes "
+        "of software rendering that needs the machine to itself; beside the rest of the suite "
+        "fgfs stalled for minutes while loading scenery",
     ),
     pytest.mark.xdist_group("flightgear"),
 ]
@@ -82,6 +89,19 @@ NO_SHADERS = (
 """Without a graphics card Mesa's llvmpipe compiles FlightGear's shaders with LLVM, and that
 crashes fgfs (SIGSEGV in free() under llvm::VectorType::get, measured with gdb on Mesa with
 LLVM 15) within one to three minutes, packets or none; without shader effects it runs."""
+LIGHT_SCENERY = (
+    "--disable-random-objects",
+    "--disable-random-vegetation",
+    "--disable-random-buildings",
+    "--disable-clouds",
+    "--disable-clouds3d",
+    "--disable-ai-traffic",
+    "--fog-fastest",
+    "--visibility=6000",
+)
+"""Less to load and draw in software: without these fgfs stopped answering for 200 s when the
+replayed aircraft began to roll (scenery loading, measured with the rest of the suite beside
+it on 2 cores)."""
 
 
 class PropertyServer:
@@ -203,6 +223,7 @@ def flightgear(tmp_path_factory):
                 "--disable-sound",
                 f"--geometry={WIDTH}x{HEIGHT}",
                 *NO_SHADERS,
+                *LIGHT_SCENERY,
             ],
             env=env,
             stdout=log.open("w"),

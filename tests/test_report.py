@@ -260,11 +260,28 @@ def test_a_diverging_free_channel_is_explained():
     said = note.replace("\n", " ")
     assert "Somigliana" in said and "--gravity jsbsim" in said and "--vertical baro2" in said
     assert captions.vertical_note(err, settings, dict(NAVIGATION, vertical="baro3")) is None
+
     drawn = panels.overview_figure(truth_rows, nav_rows, err, "t", ["n"], vertical_note=note)
     texts = [t.get_text() for t in drawn.panels["vertical"].texts]
     assert note in texts
     assert drawn.panels["vertical"].get_ylabel() == "vertical position error, km"
     assert drawn.facts["altitude_clipped"]
+
+
+def test_the_note_on_an_ideal_log_blames_the_navigator_not_a_sensor():
+    """The same runaway on a run's own imu.txt made with exact increments (run.json
+    imu.increments): no sensor error is in that log, so the note names the navigator's own
+    errors, not an accelerometer bias; on a corrupted log of the same run it names the bias."""
+    _, _, err, _ = scored_pair(3600.0, lambda t: free_error_m(2e-4, t))
+    settings = dict(SETTINGS, imu={"rate_hz": 100.0, "increments": "exact"})
+    ideal = captions.vertical_note(err, settings, dict(NAVIGATION, imu="imu.txt"))
+    said = ideal.replace("\n", " ")
+    assert "the log is ideal" in said and "accelerometer bias" not in said
+    corrupted = captions.vertical_note(err, settings, NAVIGATION).replace("\n", " ")
+    assert "a vertical accelerometer bias" in corrupted and "ideal" not in corrupted
+    integrating = dict(SETTINGS, imu={"rate_hz": 100.0, "increments": "integrating"})
+    bare = captions.vertical_note(err, integrating, dict(NAVIGATION, imu="imu.txt"))
+    assert "a vertical accelerometer bias" in bare.replace("\n", " ")
 
 
 def test_liftoff_from_run_json_or_weight_on_wheels():

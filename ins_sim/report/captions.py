@@ -30,6 +30,21 @@ GRAVITY_GAP = {
 """Why a gravity model misses the gravity of a JSBSim flight, by --gravity."""
 
 
+IDEAL_CAUSE = (
+    "no sensor error, the log is ideal: the navigator's own errors (the alignment's tilt, the "
+    "method's integration error; --method precise --init truth shows the floor)"
+)
+"""Why the free channel of an ideal log diverges."""
+
+
+def is_ideal_log(settings, navigation):
+    """True when the log navigated is a run's own imu.txt made with exact increments (a flight
+    or a stationary run: run.json ``imu.increments``), which carries no sensor error."""
+    imu = (settings or {}).get("imu")
+    exact = isinstance(imu, dict) and imu.get("increments") == "exact"
+    return exact and navigation.get("imu") == "imu.txt"
+
+
 def equivalent_bias_mps2(up_m, nav_time_s):
     """The constant vertical acceleration error b (m/s^2) that gives a free channel the height
     error ``up_m`` at ``nav_time_s`` (the inverse of nav.vertical.free_error_m)."""
@@ -46,7 +61,9 @@ def vertical_note(err, settings, navigation):
     if not np.isfinite(up_m) or abs(up_m) < DIVERGING_M or end_s <= 0.0:
         return None
     b = equivalent_bias_mps2(up_m, end_s)
-    causes = ["a vertical accelerometer bias"]
+    causes = [
+        IDEAL_CAUSE if is_ideal_log(settings, navigation) else "a vertical accelerometer bias"
+    ]
     gravity = navigation.get("gravity")
     flown_in_jsbsim = "jsbsim" in ((settings or {}).get("versions") or {})
     if flown_in_jsbsim and gravity in GRAVITY_GAP:
@@ -70,7 +87,11 @@ def vertical_note(err, settings, navigation):
 def note_lines(inp, result, scored):
     """The vertical note as lines for ``navigate`` to print (files.runs.NavigateInput ``inp``,
     nav.navigator.Navigation ``result``, nav_errors.Scored ``scored``); [] without one."""
-    navigation = {"vertical": result.vertical, "gravity": result.gravity}
+    navigation = {
+        "vertical": result.vertical,
+        "gravity": result.gravity,
+        "imu": inp.imu_path.name,
+    }
     note = vertical_note(scored.errors, inp.settings, navigation)
     return note.split("\n") if note else []
 

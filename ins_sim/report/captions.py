@@ -97,7 +97,8 @@ def note_lines(inp, result, scored):
 
 
 def _length(x_m):
-    return f"{x_m / 1000.0:+.4g} km" if abs(x_m) >= 1000.0 else f"{x_m:+.3g} m"
+    """A length in m, in km from 999.5 m on (3 significant digits of m would print 1e+03)."""
+    return f"{x_m / 1000.0:+.4g} km" if abs(x_m) >= 999.5 else f"{x_m:+.3g} m"
 
 
 def _at_end(summary, column):

@@ -38,6 +38,8 @@ studies: $(STAMP)
 	$(BIN)/python -m ins_sim study attitude runs/cruise-1h
 	$(BIN)/python -m ins_sim study position runs/cruise-1h
 	$(BIN)/python -m ins_sim study budget runs/cruise-1h --preset tactical
+	$(BIN)/python -m ins_sim navigate runs/cruise-1h --gravity jsbsim
+	cp runs/cruise-1h/report.png docs/report-cruise-1h.png
 
 clean:
 	rm -rf $(VENV) runs build *.egg-info

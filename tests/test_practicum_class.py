@@ -102,6 +102,8 @@ def test_a_folder_of_three_submissions_grades_into_the_right_table(made, tmp_pat
     ]
     assert table[2]["note"].startswith(f"{bad}:8: ")
     assert "horizontal_from_reference" in table[1]["failed"].split()
+    printed = next(line for line in out.splitlines() if line.startswith(ROSTER[1]))
+    assert "FAIL" in printed and "horizontal_from_reference" in printed.split()
     assert f"{ROSTER[2]} (v03): {bad}:8: " in out and "not on the roster: someone-else.txt" in out
     assert sorted(p.name for p in (made / "grades").iterdir()) == [
         "class-grades.csv",

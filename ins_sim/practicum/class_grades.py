@@ -189,18 +189,23 @@ def table_csv(entries, names):
 def class_lines(key, submissions, entries, criteria, unknown):
     """What ``grade`` prints of a class: the table, the notes, the files not on the roster."""
     graded = sum(e.result in ("pass", "fail") for e in entries)
-    header = ["student", "variant", "result"] + [
+    header = ["student", "variant", "result", "failed"] + [
         f"{n} ({criterion_unit(criteria, n)})" for n in SHOWN if criterion_unit(criteria, n)
     ]
     rows = [
-        [e.student, e.variant, e.result.upper() if e.result == "fail" else e.result]
+        [
+            e.student,
+            e.variant,
+            e.result.upper() if e.result == "fail" else e.result,
+            " ".join(e.failed) or "-",
+        ]
         + [value_cell(e, n) for n in SHOWN if criterion_unit(criteria, n)]
         for e in entries
     ]
     lines = [
         f"graded {graded} of {len(entries)} students of {key.folder} from {submissions}; "
         f"criteria: {criteria.source}"
-    ] + text.text_table(header, rows, left_columns=3)
+    ] + text.text_table(header, rows, left_columns=4)
     notes = [f"  {e.student} ({e.variant}): {e.note}" for e in entries if e.note]
     if notes:
         lines += ["notes:"] + notes
@@ -217,7 +222,7 @@ def class_page(key, entries, names, criteria, unknown):
     """class-grades.html: the table with a link to each graded student's page."""
     head = "".join(
         f"<th>{html.escape(h)}</th>"
-        for h in ["student", "variant", "file", "result", *names, "note", "page"]
+        for h in ["student", "variant", "file", "result", "failed", *names, "note", "page"]
     )
     body = []
     for e in entries:
@@ -226,7 +231,9 @@ def class_page(key, entries, names, criteria, unknown):
             if e.result in ("pass", "fail")
             else ""
         )
-        cells = [e.student, e.variant, e.file, e.result] + [value_cell(e, n) for n in names]
+        cells = [e.student, e.variant, e.file, e.result, " ".join(e.failed)] + [
+            value_cell(e, n) for n in names
+        ]
         body.append(
             "<tr>"
             + "".join(f"<td>{html.escape(c)}</td>" for c in cells)

@@ -395,6 +395,17 @@ def test_an_empty_sensor_error_name_is_refused(rest, capsys):
     assert files_of(rest) == before
 
 
+@pytest.mark.parametrize("value", ["1_0,0,0", "\u0661,0,0"])
+def test_a_flags_numbers_are_ascii_decimals_as_in_a_log(rest, capsys, value):
+    """float() reads "1_0" as 10 and Arabic-Indic digits as numbers; a log's reader refuses
+    both (bounded.NUMBER), and so do the flags."""
+    before = files_of(rest)
+    status, _, err = run_cli(capsys, "corrupt", rest, "--gyro-bias-dph", value, "--name", "b")
+    assert status == 2
+    one_line(err, "--gyro-bias-dph: expected numbers separated by commas")
+    assert files_of(rest) == before
+
+
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
     script = (
         "import signal, threading, os, sys\n"

@@ -12,6 +12,7 @@ import numbers
 import re
 
 from ins_sim.exceptions import InputError
+from ins_sim.files import bounded
 
 NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 MAX_NAME_CHARS = 64
@@ -97,10 +98,10 @@ def vector(value, where, label, unit, size=3, axes="axes z1, z2, z3"):
 
 
 def numbers_from_text(text, where):
-    """The comma-separated numbers of a flag's value ("1,-2,3.5") as a list of floats."""
-    try:
-        return [float(x) for x in text.split(",")]
-    except ValueError:
-        raise InputError(
-            where, f"expected numbers separated by commas, found {shown(text)}"
-        ) from None
+    """The comma-separated numbers of a flag's value ("1,-2,3.5") as a list of floats: ASCII
+    decimals as in a log (bounded.NUMBER; not "1_0" or non-ASCII digits, which float() would
+    take), or nan/inf, which the caller's range check names."""
+    fields = [x.strip(" \t") for x in text.split(",")]
+    if not all(bounded.NUMBER.match(x) or bounded.NOT_FINITE.match(x) for x in fields):
+        raise InputError(where, f"expected numbers separated by commas, found {shown(text)}")
+    return [float(x) for x in fields]

@@ -96,11 +96,12 @@ def file_digest(path):
     return h.hexdigest()[:DIGEST_CHARS]
 
 
-def flight_id(run_dir):
+def flight_id(run_dir, settings=None):
     """The identity of a run's flight: run.json's ``flight_id`` (the digest of its truth.csv,
-    written with the run), else the digest of truth.csv, else of imu.txt."""
+    written with the run), else the digest of truth.csv, else of imu.txt. ``settings``: the
+    run.json already read (None reads it)."""
     run_dir = Path(run_dir)
-    settings = read_settings(run_dir)
+    settings = read_settings(run_dir) if settings is None else settings
     if isinstance(settings.get("flight_id"), str):
         return settings["flight_id"]
     for name in (TRUTH_NAME, IMU_NAME):
@@ -127,7 +128,8 @@ def check_result(nav_path):
     advice = "the result set is incomplete or mixed (an interrupted navigate?); run navigate again"
     if not manifest.is_file():
         return None
-    listed = tables.read_json(manifest).get("files")
+    document = tables.read_json(manifest)
+    listed = document.get("files")
     if not isinstance(listed, dict) or nav_path.name not in listed:
         raise InputError(nav_path, f"is not listed in its manifest {manifest.name}: {advice}")
     for name, entry in listed.items():
@@ -138,7 +140,7 @@ def check_result(nav_path):
             or file_digest(path) != entry.get("sha256")
         ):
             raise InputError(path, f"does not match its manifest {manifest.name}: {advice}")
-    return tables.read_json(manifest)
+    return document
 
 
 def result_name_of(nav_path):
@@ -248,12 +250,13 @@ def _start(given, settings, settings_path, imu_path):
     return StartPoint(**start)
 
 
-def _check_log_of_run(imu_path, run_dir):
-    """InputError unless a log given by --imu is inside the run or of the same flight."""
+def _check_log_of_run(imu_path, run_dir, own_id):
+    """InputError unless a log given by --imu is inside the run or of the same flight
+    (``own_id``, the run's flight_id)."""
     if imu_path.resolve().parent == run_dir.resolve():
         return
     other = flight_id(imu_path.parent) if (imu_path.parent / SETTINGS_NAME).is_file() else None
-    if other is None or other != flight_id(run_dir):
+    if other is None or other != own_id:
         raise InputError(
             imu_path,
             "is not a log of this run's flight (it lies outside the run, and no run.json of the "
@@ -307,8 +310,9 @@ def resolve(
         raise InputError(path, "no such run directory or IMU log")
     if not imu_path.is_file():
         raise InputError(imu_path, "no such IMU log")
+    own_id = flight_id(run_dir, settings) if path.is_dir() else file_digest(imu_path)
     if path.is_dir() and imu_name is not None:
-        _check_log_of_run(imu_path, run_dir)
+        _check_log_of_run(imu_path, run_dir, own_id)
     start = _start(
         {"lat_deg": lat_deg, "lon_deg": lon_deg, "alt_m": alt_m}, settings, settings_path, imu_path
     )
@@ -319,7 +323,6 @@ def resolve(
         align_s = setting(settings, settings_path, "align_s", unit="s", low=low, high=high)
     else:
         align_s = DEFAULT_ALIGN_S
-    own_id = flight_id(run_dir) if path.is_dir() else file_digest(imu_path)
     out_dir = Path(out) if out is not None else run_dir
     if out_dir.resolve() != run_dir.resolve():
         _check_out_dir(out_dir, own_id)
@@ -342,37 +345,6 @@ def versions(**more):
         **more,
         "numpy": np.__version__,
         "python": platform.python_version(),
-    }
-
-
-def flight_settings(flight):
-    """The run.json of a flown scenario (a flight.fly.Flight; docs/formats.md)."""
-    sc = flight.scenario
-    first = flight.truth.iloc[0]
-    return {
-        "scenario": sc.name,
-        "scenario_file": str(sc.path),
-        "aircraft": {"name": sc.aircraft.name, "jsbsim_model": sc.aircraft.model},
-        "start": {
-            "lat_deg": float(first["lat_deg"]),
-            "lon_deg": float(first["lon_deg"]),
-            "alt_m": float(first["alt_m"]),
-        },
-        "align_s": sc.align_s,
-        "settle_s": sc.settle_s,
-        "duration_s": flight.duration_s,
-        "imu": {
-            "rate_hz": sc.imu.rate_hz,
-            "lever_arm_m": list(sc.imu.lever_arm_m),
-            "increments": "exact",
-        },
-        "seed": sc.seed,
-        "sensor_errors": None,
-        "phases": [{"name": name, "start_s": round(t_s, 4)} for name, t_s in flight.phase_starts],
-        "liftoff": None
-        if flight.liftoff_s is None
-        else {"t_s": round(flight.liftoff_s, 4), "vc_mps": round(flight.liftoff_speed_mps, 3)},
-        "versions": versions(jsbsim=flight.jsbsim_version),
     }
 
 

@@ -172,15 +172,49 @@ def _end(reason, t_s, problem=""):
     return {"reason": reason, "t_s": round(t_s, 4), "problem": problem}
 
 
+def flight_settings(flight):
+    """The run.json of a flown scenario (a Flight; docs/formats.md); a hand-flown one adds
+    ``pilot`` and ``end``."""
+    sc = flight.scenario
+    first = flight.truth.iloc[0]
+    settings = {
+        "scenario": sc.name,
+        "scenario_file": str(sc.path),
+        "aircraft": {"name": sc.aircraft.name, "jsbsim_model": sc.aircraft.model},
+        "start": {
+            "lat_deg": float(first["lat_deg"]),
+            "lon_deg": float(first["lon_deg"]),
+            "alt_m": float(first["alt_m"]),
+        },
+        "align_s": sc.align_s,
+        "settle_s": sc.settle_s,
+        "duration_s": flight.duration_s,
+        "imu": {
+            "rate_hz": sc.imu.rate_hz,
+            "lever_arm_m": list(sc.imu.lever_arm_m),
+            "increments": "exact",
+        },
+        "seed": sc.seed,
+        "sensor_errors": None,
+        "phases": phase_entries(flight),
+        "liftoff": None
+        if flight.liftoff_s is None
+        else {"t_s": round(flight.liftoff_s, 4), "vc_mps": round(flight.liftoff_speed_mps, 3)},
+        "versions": runs.versions(jsbsim=flight.jsbsim_version),
+    }
+    if flight.end is not None:
+        settings.update(pilot=flight.pilot, end=flight.end)
+    return settings
+
+
 def write_flight(flight, out_dir, force=False):
     """Write a flight's run directory whole (files.runs.write_run): imu.txt, truth.csv,
     run.json, and an imu-NAME.txt for each of the scenario's sensor_errors (drawn with the
     scenario's seed on imu.txt as written, so that ``corrupt`` on the run gives the same
     bytes). A folder holding this very run is kept with its results (returns False); one
-    holding results of another is replaced only with ``force``."""
-    runs.check_run_target(out_dir)
-    settings = runs.flight_settings(flight)
-    settings["phases"] = phase_entries(flight)
+    holding results of another is replaced only with ``force``; a folder that is not a run,
+    never (write_run checks it)."""
+    settings = flight_settings(flight)
     named = flight.scenario.sensor_errors
     corrupted = (
         named_logs(imu_log.as_written(flight.log), named, flight.scenario.seed) if named else []
@@ -188,8 +222,6 @@ def write_flight(flight, out_dir, force=False):
     if corrupted:
         settings["sensor_errors"] = {name: entry for name, _, entry in corrupted}
     extra = [(runs.corrupted_name(name), log) for name, log, _ in corrupted]
-    if flight.end is not None:
-        settings.update(pilot=flight.pilot, end=flight.end)
     return runs.write_run(out_dir, flight.log, flight.truth, settings, extra, force=force)
 
 

@@ -65,7 +65,6 @@ class HandPilot:
         self.index = -1
         self.phase_starts = []
         self.liftoff = Liftoff()
-        self.last = None
         self._on_ground = True
 
     @property
@@ -91,7 +90,6 @@ class HandPilot:
             self.phase_starts.append((PHASE_NAME, t_s))
         self._watch(s, t_s)
         c = self.controls()
-        self.last = c
         fdm = self.fdm
         fdm.controls(
             _clip(c.elevator, -1.0, 1.0), _clip(c.aileron, -1.0, 1.0), _clip(c.rudder, -1.0, 1.0)

@@ -81,7 +81,6 @@ COCKPIT = (
     ("aileron_deg", "fcs/left-aileron-pos-deg"),
     ("rudder_deg", "fcs/rudder-pos-deg"),
     ("flaps_deg", "fcs/flap-pos-deg"),
-    ("throttle", "fcs/throttle-pos-norm"),
     ("engine_rpm", "propulsion/engine/engine-rpm"),
     ("gear", "gear/gear-pos-norm"),
 )

@@ -16,6 +16,7 @@ import math
 
 from ins_sim.flight.jsbsim_fdm import FIELD
 from ins_sim.flight.scenario import ALT_TOLERANCE_M, HEADING_TOLERANCE_DEG
+from ins_sim.nav.attitude import wrap_rad
 
 THETA, GAMMA, PSI = FIELD["theta_rad"], FIELD["gamma_rad"], FIELD["psi_rad"]
 PITCH_RATE, ROLL_RATE = FIELD["rate_z1_radps"], FIELD["rate_z2_radps"]
@@ -76,10 +77,6 @@ def _clip(x, low, high):
     return low if x < low else high if x > high else x
 
 
-def _wrap_rad(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
 class Pilot:
     """Flies ``phases`` (scenario.Phase) of ``aircraft`` through ``fdm`` (jsbsim_fdm.Fdm),
     one ``step`` per sample of dt_s seconds."""
@@ -137,7 +134,7 @@ class Pilot:
         if self._heading_prev is None:
             self._heading_rad = heading
         else:
-            self._heading_rad += _wrap_rad(heading - self._heading_prev)
+            self._heading_rad += wrap_rad(heading - self._heading_prev)
         self._heading_prev = heading
         if self.index < 0:
             self._begin(0, s, t_s)
@@ -185,7 +182,7 @@ class Pilot:
         if phase.kind == "turn":
             self.heading_hold_rad = self._heading_rad + math.radians(phase.turn_deg)
         if phase.kind == "heading":
-            self.heading_hold_rad = self._heading_rad + _wrap_rad(
+            self.heading_hold_rad = self._heading_rad + wrap_rad(
                 math.radians(phase.heading_deg) - self._heading_rad
             )
 

@@ -81,17 +81,16 @@ class FdmSender:
     def __init__(self, address):
         self.address = address
         self.sent = 0
-        self.failed = 0
         self._socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 
     def send(self, packet):
-        """Send one packet; a failure (no route, a full buffer) is counted, not raised: the
-        flight goes on whether FlightGear is there or not."""
+        """Send one packet; a failure (no route, a full buffer) is not raised: the flight
+        goes on whether FlightGear is there or not. ``sent`` counts the packets sent."""
         try:
             self._socket.sendto(packet, (self.address.host, self.address.port))
             self.sent += 1
         except OSError:
-            self.failed += 1
+            pass
 
     def close(self):
         self._socket.close()
@@ -102,8 +101,6 @@ class ControlsReceiver:
 
     def __init__(self, address, where="--fgfs"):
         self.address = address
-        self.received = 0
-        self.rejected = 0
         self.latest = None
         self._socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
@@ -120,7 +117,7 @@ class ControlsReceiver:
 
     def poll(self):
         """Read every packet waiting; True if a valid one came. ``latest`` is the last one
-        (native.NetControls); packets of another length or version are counted and dropped."""
+        (native.NetControls); packets of another length or version are dropped."""
         got = False
         while True:
             try:
@@ -130,9 +127,7 @@ class ControlsReceiver:
             try:
                 self.latest = native.read_ctrls(packet)
             except native.PacketError:
-                self.rejected += 1
                 continue
-            self.received += 1
             got = True
 
     def close(self):

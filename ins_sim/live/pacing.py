@@ -61,7 +61,3 @@ class Pacer:
             self.sleep(ahead)
             return 0.0
         return -ahead
-
-    def restart(self):
-        """Forget the origin: the next wait sets it again (after a pause)."""
-        self.t0_s = None

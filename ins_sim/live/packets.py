@@ -15,6 +15,7 @@ import math
 from ins_sim.constants import FT_M, KT_MPS, STANDARD_GRAVITY_MPS2
 from ins_sim.flight.jsbsim_fdm import FIELD
 from ins_sim.live import native
+from ins_sim.nav.attitude import wrap_rad
 
 TWO_PI = 2.0 * math.pi
 WHEELS = 3
@@ -23,10 +24,6 @@ MAX_ENGINES = 4
 """FGNetFDM's engine slots (FG_MAX_ENGINES)."""
 RUNNING = 2
 """FGNetFDM's engine state ``running``."""
-
-
-def _wrapped_rad(a):
-    return (a + math.pi) % TWO_PI - math.pi
 
 
 def fdm_values(
@@ -142,9 +139,9 @@ def state_packet(s, previous, dt_s, engines, cockpit):
         rates = (0.0, 0.0, 0.0)
     else:
         rates = (
-            _wrapped_rad(s[PSI] - previous[PSI]) / dt_s,
+            wrap_rad(s[PSI] - previous[PSI]) / dt_s,
             (s[THETA] - previous[THETA]) / dt_s,
-            _wrapped_rad(s[GAMMA] - previous[GAMMA]) / dt_s,
+            wrap_rad(s[GAMMA] - previous[GAMMA]) / dt_s,
         )
     mass = s[f["mass_kg"]]
     return native.fdm_packet(

@@ -27,11 +27,10 @@ DEFAULT_AIRCRAFT = "ufo"
 
 @dataclass(frozen=True)
 class Replayed:
-    """A replay: the table streamed, its rows, the packets sent, the simulated span of the
-    table and the wall time the replay took (s)."""
+    """A replay: the table streamed, the packets sent, the simulated span of the table and
+    the wall time the replay took (s)."""
 
     path: Path
-    rows: int
     packets: int
     sim_s: float
     wall_s: float
@@ -138,7 +137,6 @@ def replay(run_dir, fgfs, *, speed=1.0, nav=None, say=print):
         sender.close()
     return Replayed(
         path=path,
-        rows=len(t),
         packets=sender.sent,
         sim_s=float(t[-1] - t[0]),
         wall_s=time.perf_counter() - wall0,

@@ -6,7 +6,6 @@ end errors and once-per-run draws), ``summary.json`` (the settings and the stati
 marks), ``montecarlo.html`` and ``montecarlo.png`` (page.py).
 """
 
-import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,10 +20,10 @@ from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS, Flight
 from ins_sim.nav.earth import GRAVITY_MODELS
 from ins_sim.nav.navigator import alignment_samples
 from ins_sim.nav.vertical import VERTICAL_MODES
+from ins_sim.report import text
 from ins_sim.sensors.altimeter import Altimeter, altimeter_m
 from ins_sim.sensors.error_model import errors_to_mapping
 
-FILES = ("stats.csv", "runs.parquet", "summary.json", "montecarlo.html", "montecarlo.png")
 KIND = "ins_sim montecarlo"
 LONG_FLIGHT_S = 3600.0
 """Flights navigated longer than this are kept every LONG_STEP_S, the others every STEP_S."""
@@ -63,14 +62,6 @@ def grid_rows(n_nav, rate_hz, step_s):
     stride = max(1, int(round(step_s * rate_hz)))
     rows = np.arange(0, n_nav, stride)
     return rows if rows[-1] == n_nav - 1 else np.append(rows, n_nav - 1)
-
-
-def _digest(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def monte_carlo(
@@ -195,8 +186,8 @@ def monte_carlo(
         else {"bias_m": altimeter.bias_m, "noise_m": altimeter.noise_m, "time_s": altimeter.time_s},
     }
     fingerprint = {
-        "imu_sha256": _digest(inp.imu_path),
-        "truth_sha256": _digest(inp.truth_path),
+        "imu_sha256": runs.file_digest(inp.imu_path),
+        "truth_sha256": runs.file_digest(inp.truth_path),
         "errors": errors_to_mapping(errors),
         "seed": seed,
         "navigation": navigation,
@@ -275,9 +266,7 @@ def end_lines(summary):
     """What the command prints: the statistics at the end of navigation, one error a line."""
     rows = statistics.end_rows(summary["statistics"])
     header = ["error", "unit", "mean", "std", "model std", "std/model", "|e| 95%", "|e| 99%"]
-    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
     t_end = summary["statistics"]["at_nav_time_s"][-1]
-    lines = [f"at the end of navigation ({t_end:g} s), {summary['runs']} runs:"]
-    for row in [header, *rows]:
-        lines.append("  ".join(str(x).rjust(w) for x, w in zip(row, widths)))
-    return lines
+    return [f"at the end of navigation ({t_end:g} s), {summary['runs']} runs:"] + text.text_table(
+        header, [[str(x) for x in row] for row in rows], left_columns=0
+    )

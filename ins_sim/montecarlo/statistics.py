@@ -24,16 +24,6 @@ MODEL_KINDS = ("mean_model", "std_model")
 RATIO_DECIMALS = 4
 
 
-def columns():
-    """The columns of stats.csv after t_s and nav_time_s."""
-    out = []
-    for name in ERRORS:
-        out += [f"{name}_{kind}" for kind in KINDS]
-        if name in OUTPUTS:
-            out += [f"{name}_{kind}" for kind in MODEL_KINDS]
-    return out
-
-
 def decimals():
     """Digits after the point of each column: those of errors.csv for its error."""
     return {

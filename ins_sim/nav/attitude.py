@@ -7,6 +7,8 @@ z2. The scalar functions are numba-compiled for the navigator's kernel; the plur
 apply them to (n,) angle arrays and (n, 3, 3) matrix stacks.
 """
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -140,6 +142,12 @@ def attitude_angles(L):
     if L.ndim == 2:
         return float(out[0]), float(out[1]), float(out[2])
     return out[..., 0], out[..., 1], out[..., 2]
+
+
+def wrap_rad(angle_rad):
+    """Wrap one angle (a float, rad) to [-pi, pi): plain float arithmetic, for the per-sample
+    loops (the pilot's heading, the packets' Euler rates)."""
+    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def wrap_deg(angle_deg):

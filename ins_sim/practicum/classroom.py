@@ -150,19 +150,18 @@ def _write_flight_run(run_dir, how, heading, duration_s):
     """Write the run of a variant's flight into ``run_dir``: copy a run's imu.txt, truth.csv
     and run.json, or fly a scenario with the start heading ``heading``."""
     if isinstance(how, Path):
-        run_dir.mkdir(parents=True)
+        files = {}
         for name in (runs.IMU_NAME, runs.TRUTH_NAME, runs.SETTINGS_NAME):
             try:
-                data = (how / name).read_bytes()
+                files[run_dir / name] = (how / name).read_bytes()
             except OSError as exc:
                 raise open_error(how / name, exc) from None
-            atomic.write_bytes(run_dir / name, data)
+        atomic.write_files(files)
         return
     from ins_sim.flight import fly as flying
 
     scenario = replace(how, start=replace(how.start, heading_deg=heading), sensor_errors=())
-    flight = flying.fly(scenario, duration_s=duration_s)
-    runs.write_run(run_dir, flight.log, flight.truth, runs.flight_settings(flight))
+    flying.write_flight(flying.fly(scenario, duration_s=duration_s), run_dir)
 
 
 def _add_variants(run_dir, variants, errors, preset):

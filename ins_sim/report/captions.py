@@ -15,6 +15,7 @@ import numpy as np
 
 from ins_sim.nav.vertical import VERTICAL_RATE_RADPS, free_error_m
 from ins_sim.report import text
+from ins_sim.scoring.pipeline import increments_in, navigation_settings
 
 DIVERGING_M = 10.0
 """A free vertical channel is said to diverge when its error at the end reaches this, m."""
@@ -40,9 +41,7 @@ IDEAL_CAUSE = (
 def is_ideal_log(settings, navigation):
     """True when the log navigated is a run's own imu.txt made with exact increments (a flight
     or a stationary run: run.json ``imu.increments``), which carries no sensor error."""
-    imu = (settings or {}).get("imu")
-    exact = isinstance(imu, dict) and imu.get("increments") == "exact"
-    return exact and navigation.get("imu") == "imu.txt"
+    return increments_in(settings) == "exact" and navigation.get("imu") == "imu.txt"
 
 
 def equivalent_bias_mps2(up_m, nav_time_s):
@@ -87,11 +86,7 @@ def vertical_note(err, settings, navigation):
 def note_lines(inp, result, scored):
     """The vertical note as lines for ``navigate`` to print (files.runs.NavigateInput ``inp``,
     nav.navigator.Navigation ``result``, nav_errors.Scored ``scored``); [] without one."""
-    navigation = {
-        "vertical": result.vertical,
-        "gravity": result.gravity,
-        "imu": inp.imu_path.name,
-    }
+    navigation = navigation_settings(inp, result, None)
     note = vertical_note(scored.errors, inp.settings, navigation)
     return note.split("\n") if note else []
 

@@ -230,7 +230,6 @@ def compare(paths, labels=None, out=None, log=None):
         out_dir / COMPARE_FILES["png"]: png,
         out_dir / COMPARE_FILES["json"]: tables.json_bytes(document),
     }
-    for path, data in files.items():
-        atomic.write_bytes(path, data)
+    atomic.write_files(files)  # the three as one step: a kill leaves the earlier set whole
     lines = [f"{len(results)} results of {scenario}:"] + text.text_table(TABLE_HEADER, rows)
     return lines, list(files)

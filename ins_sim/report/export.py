@@ -18,13 +18,13 @@ import numpy as np
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, runs, tables
+from ins_sim.report.settings_tables import DEG_DECIMALS
 
 EVERY_S = 1.0
 """Simulation seconds between exported points (a 250 m/s aircraft in a 25 deg turn strays
 0.6 m from the chord of one second: the sagitta v^2 dt^2 / (8 R), R = v^2 / (g tan 25 deg))."""
 EPOCH = datetime(2000, 1, 1, tzinfo=UTC)
 """The date of simulation time zero in GPX files."""
-DEG_DECIMALS = 7
 ALT_DECIMALS = 2
 KML_COLOURS = {"truth": "ff00ffff", "navigation": "ff0000ff"}
 """Line colours, KML's aabbggrr: opaque yellow and red."""

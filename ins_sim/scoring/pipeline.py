@@ -60,11 +60,17 @@ def navigate_run(inp, method="manual", gravity="manual", vertical="free", altime
     return result, truth
 
 
+def increments_in(settings):
+    """run.json's imu.increments as written; "integrating" (a real IMU's) where it does not
+    say."""
+    imu = (settings or {}).get("imu")
+    return imu.get("increments", "integrating") if isinstance(imu, dict) else "integrating"
+
+
 def increments_of(inp):
-    """What the log's samples are (nav.precise.INCREMENTS) by run.json's imu.increments;
-    "integrating" (a real IMU's) where it does not say."""
-    imu = inp.settings.get("imu")
-    increments = imu.get("increments", "integrating") if isinstance(imu, dict) else "integrating"
+    """What the log's samples are (nav.precise.INCREMENTS) by run.json's imu.increments
+    (increments_in), checked."""
+    increments = increments_in(inp.settings)
     if increments not in INCREMENTS:
         raise InputError(
             inp.imu_path.parent / runs.SETTINGS_NAME,

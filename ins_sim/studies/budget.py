@@ -20,9 +20,8 @@ from matplotlib.figure import Figure
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import imu_log, runs, tables
-from ins_sim.files.tables import match_times
-from ins_sim.nav.earth import position_errors_m
 from ins_sim.nav.navigator import navigate
+from ins_sim.scoring import nav_errors
 from ins_sim.scoring.pipeline import increments_of
 from ins_sim.sensors.altimeter import altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
@@ -32,7 +31,6 @@ DEFAULT_PRESET = "tactical"
 BUDGET_MIN = (1, 5, 10, 30, 60)
 """Navigation times (min) of the table, and the end of the flight."""
 VERTICAL = "baro3"
-VELOCITY = ["v_east_mps", "v_north_mps", "v_up_mps"]
 
 
 def flight_input(run_dir):
@@ -46,19 +44,10 @@ def flight_input(run_dir):
 
 
 def errors_of(truth, frame):
-    """(t since start s, horizontal m, up m, |dV| m/s) of a navigation against the truth."""
-    t_rows, n_rows = match_times(truth, frame)
-    north, east, up = position_errors_m(
-        t_rows["lat_deg"].to_numpy(),
-        t_rows["lon_deg"].to_numpy(),
-        t_rows["alt_m"].to_numpy(),
-        n_rows["lat_deg"].to_numpy(),
-        n_rows["lon_deg"].to_numpy(),
-        n_rows["alt_m"].to_numpy(),
-    )
-    dv = np.linalg.norm(n_rows[VELOCITY].to_numpy() - t_rows[VELOCITY].to_numpy(), axis=1)
-    t = n_rows["t_s"].to_numpy()
-    return t - t[0], np.hypot(north, east), up, dv
+    """(t since start s, horizontal m, up m, |dV| m/s) of a navigation against the truth
+    (scoring.nav_errors.errors)."""
+    e = nav_errors.errors(truth, frame)
+    return tuple(e[c].to_numpy() for c in ("nav_time_s", "horizontal_m", "up_m", "velocity_mps"))
 
 
 def run(run_dir=None, preset=DEFAULT_PRESET):
@@ -71,6 +60,7 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
     seed = inp.settings.get("seed") or 0
     gravity = "jsbsim" if inp.settings.get("aircraft") else "manual"
     heights = altimeter_m(truth, log.t_s, where=inp.truth_path)
+    increments = increments_of(inp)
 
     def navigated(log_used, method, init, lookahead=False):
         nav = navigate(
@@ -87,7 +77,7 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
             truth=truth,
             truth_where=inp.truth_path,
             lookahead=lookahead,
-            increments=increments_of(inp),
+            increments=increments,
         )
         return errors_of(truth, nav.frame)
 
@@ -98,8 +88,14 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
         "manual, aligned": navigated(log, "manual", "align"),
         f"manual, aligned, {preset}": navigated(corrupted, "manual", "align"),
     }
-    lookahead_gain_m = float(
-        np.abs(navigated(log, "precise", "truth", True)[1] - lines["precise, from truth"][1]).max()
+    lookahead_gain_m = (
+        None  # exact increments: the precise method adds no slope term for the next sample to move
+        if increments == "exact"
+        else float(
+            np.abs(
+                navigated(log, "precise", "truth", True)[1] - lines["precise, from truth"][1]
+            ).max()
+        )
     )
     rows = []
     for line, (t, horizontal, up, dv) in lines.items():
@@ -140,6 +136,18 @@ def _figure(lines, name):
     bottom.legend(fontsize=8)
     fig.suptitle(f"Error budget of {name}: algorithm, alignment, sensors (baro3 on true height)")
     return fig
+
+
+def _lookahead_sentence(lookahead_gain_m):
+    if lookahead_gain_m is None:
+        return (
+            "This flight's log holds exact increments, to which the precise method adds no "
+            "coning or sculling term: the next sample has nothing to change here."
+        )
+    return (
+        "This log's samples are taken as an integrating IMU's; the next sample changes the "
+        f"precise line's horizontal error by {lookahead_gain_m:.2g} m at most."
+    )
 
 
 def _markdown(table, run_dir, preset, seed, gravity, align_s, lookahead_gain_m):
@@ -195,9 +203,7 @@ What the next sample would buy: the precise method uses the sample before each i
 (it could run in real time). Taking the coning and sculling slopes centrally, from the samples
 on both sides, is exact for rates quadratic in time rather than linear, for an integrating
 IMU's log; for classical coning and sculling both give the same correction
-(tests/test_precise.py). This flight's log holds exact increments, to which the precise method
-adds no coning or sculling term, so here the next sample changes the precise line's horizontal
-error by {lookahead_gain_m:.2g} m at most.
+(tests/test_precise.py). {_lookahead_sentence(lookahead_gain_m)}
 
 All lines, at the report times and at the end (velocity |dV| in m/s):
 

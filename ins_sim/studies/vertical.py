@@ -12,8 +12,6 @@ so a vertical accelerometer bias b entering at t = 0 gives dh(t) = (b / w_v^2)(c
 that nothing else moves the vertical channel; its altimeter reads the true height.
 """
 
-import math
-
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -109,7 +107,9 @@ def _markdown(table):
     tau_s = 1.0 / VERTICAL_RATE_RADPS
     worst = table["difference_of_peak"].max()
     end = table.groupby("vertical")["up_sim_m"].apply(lambda x: abs(x.iloc[-1]))
-    peak3 = 2 * BIASES_MG[-1] * MG_MPS2 * BARO_LOOP_TIME_S**2 / math.e**2
+    peak3 = float(
+        loop_error_m("baro3", BIASES_MG[-1] * MG_MPS2, 2.0 * BARO_LOOP_TIME_S)
+    )  # at t = 2T
     return f"""# Study: the vertical channel
 
 Rerun: `python -m ins_sim study vertical`

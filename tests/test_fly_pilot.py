@@ -4,42 +4,13 @@ by hand (SI, jsbsim_fdm.FIELDS order) and a recording stand-in for the flight mo
 import math
 
 import pytest
+from standins import RecordingFdm, state
 
 from ins_sim.flight.aircraft import load_aircraft
-from ins_sim.flight.jsbsim_fdm import FIELD, FIELDS
 from ins_sim.flight.pilot import FlightError, Pilot
 from ins_sim.flight.scenario import Phase
 
 DT_S = 0.01
-
-
-class RecordingFdm:
-    """Keeps the last command of each kind."""
-
-    def __init__(self):
-        self.last = {}
-
-    def controls(self, elevator, aileron, rudder):
-        self.last.update(elevator=elevator, aileron=aileron, rudder=rudder)
-
-    def throttle(self, fraction):
-        self.last["throttle"] = fraction
-
-    def brakes(self, fraction):
-        self.last["brakes"] = fraction
-
-    def flaps(self, fraction):
-        self.last["flaps"] = fraction
-
-    def gear(self, down):
-        self.last["gear_down"] = down
-
-
-def _state(**values):
-    s = [0.0] * len(FIELDS)
-    for name, value in values.items():
-        s[FIELD[name]] = value
-    return s
 
 
 AIRBORNE = dict(alt_m=1000.0, h_agl_m=800.0, vc_mps=120.0, wow=0.0, theta_rad=math.radians(3.0))
@@ -60,7 +31,7 @@ def _pilot_in_the_air(phases=(LEVEL,)):
     pilot = Pilot(load_aircraft("737"), (takeoff,) + tuple(phases), fdm, DT_S)
     t = 0.0
     for _ in range(100):
-        pilot.step(_state(**AIRBORNE), t)
+        pilot.step(state(**AIRBORNE), t)
         t += DT_S
     assert pilot.airborne and pilot.phase_name == phases[0].name
     return pilot, fdm, t
@@ -78,28 +49,28 @@ def test_takeoff_releases_brakes_sets_thrust_and_rotates_nose_up():
         max_s=100.0,
     )
     pilot = Pilot(ac, (takeoff,), fdm, DT_S)
-    pilot.step(_state(wow=1.0, vc_mps=10.0, h_agl_m=1.1), 0.0)
+    pilot.step(state(wow=1.0, vc_mps=10.0, h_agl_m=1.1), 0.0)
     assert (
         fdm.last["brakes"] == 0.0 and fdm.last["throttle"] == 0.95 and fdm.last["elevator"] == 0.0
     )
-    pilot.step(_state(wow=1.0, vc_mps=ac.rotate_speed_mps + 1.0, h_agl_m=1.1), DT_S)
+    pilot.step(state(wow=1.0, vc_mps=ac.rotate_speed_mps + 1.0, h_agl_m=1.1), DT_S)
     assert fdm.last["elevator"] < 0.0
 
 
 def test_loops_push_the_right_way():
     pilot, fdm, t = _pilot_in_the_air()
-    pilot.step(_state(**dict(AIRBORNE, alt_m=950.0)), t)
+    pilot.step(state(**dict(AIRBORNE, alt_m=950.0)), t)
     assert fdm.last["elevator"] < 0.0, "below the held height: nose-up (negative) elevator"
-    pilot.step(_state(**dict(AIRBORNE, gamma_rad=math.radians(-4.0))), t + DT_S)
+    pilot.step(state(**dict(AIRBORNE, gamma_rad=math.radians(-4.0))), t + DT_S)
     assert fdm.last["aileron"] > 0.0, "left wing down: roll right"
-    pilot.step(_state(**dict(AIRBORNE, vc_mps=100.0)), t + 2 * DT_S)
+    pilot.step(state(**dict(AIRBORNE, vc_mps=100.0)), t + 2 * DT_S)
     assert fdm.last["throttle"] == load_aircraft("737").cruise_throttle_max
 
 
 def test_turn_banks_toward_the_turn():
     turn = Phase(name="right", kind="turn", turn_deg=90.0, bank_deg=12.0, max_s=300.0)
     pilot, fdm, t = _pilot_in_the_air((turn,))
-    pilot.step(_state(**AIRBORNE), t)
+    pilot.step(state(**AIRBORNE), t)
     assert fdm.last["aileron"] > 0.0
 
 
@@ -116,7 +87,7 @@ def test_turn_banks_toward_the_turn():
 def test_envelope_violations_end_the_flight_naming_phase_and_time(change, message):
     pilot, _, t = _pilot_in_the_air()
     with pytest.raises(FlightError) as info:
-        pilot.step(_state(**dict(AIRBORNE, **change)), t)
+        pilot.step(state(**dict(AIRBORNE, **change)), t)
     assert info.value.phase == "cruise" and info.value.t_s == t
     assert message in str(info.value) and "phase 'cruise' at t = " in str(info.value)
 
@@ -129,4 +100,4 @@ def test_a_phase_out_of_time_fails():
         match=r"phase 'slow turn' at t = .* target not reached in 1 s: heading 90.0 deg short",
     ):
         for k in range(200):
-            pilot.step(_state(**AIRBORNE), t + k * DT_S)
+            pilot.step(state(**AIRBORNE), t + k * DT_S)

@@ -8,27 +8,21 @@ import math
 import numpy as np
 import pytest
 from fake_flightgear import FGNETFDM_V24, ctrls_packet
+from standins import RecordingFdm, state
 
 from ins_sim.cli import main
 from ins_sim.constants import FT_M, KT_MPS
 from ins_sim.exceptions import InputError
 from ins_sim.flight.aircraft import load_aircraft
 from ins_sim.flight.hand import CRASH_SINK_MPS, Controls, HandPilot
-from ins_sim.flight.jsbsim_fdm import FIELD, FIELDS
+from ins_sim.flight.jsbsim_fdm import FIELD
 from ins_sim.flight.pilot import FlightError
 from ins_sim.flight.scenario import Start
 from ins_sim.live import cockpit, keyboard, link, native, pacing, packets
 
 
-def _state(**values):
-    s = [0.0] * len(FIELDS)
-    for name, value in values.items():
-        s[FIELD[name]] = value
-    return s
-
-
 def test_a_state_packet_reads_back_in_flightgears_units():
-    s = _state(
+    s = state(
         lat_rad=math.radians(63.985),
         lon_rad=math.radians(-22.59),
         alt_m=300.0,
@@ -158,26 +152,6 @@ def test_bad_live_flags_end_with_one_line(argv, message, capsys, tmp_path):
     assert err.count("\n") == 1 and message in err, err
 
 
-class RecordingFdm:
-    def __init__(self):
-        self.last = {}
-
-    def controls(self, elevator, aileron, rudder):
-        self.last.update(elevator=elevator, aileron=aileron, rudder=rudder)
-
-    def throttle(self, fraction):
-        self.last["throttle"] = fraction
-
-    def brakes(self, fraction):
-        self.last["brakes"] = fraction
-
-    def flaps(self, fraction):
-        self.last["flaps"] = fraction
-
-    def gear(self, down):
-        self.last["gear_down"] = down
-
-
 C172P = load_aircraft("c172p")
 ROLLING = dict(alt_m=48.0, h_agl_m=C172P.cg_height_m, wow=1.0, vc_mps=20.0)
 FLYING = dict(alt_m=100.0, h_agl_m=50.0, wow=0.0, vc_mps=40.0)
@@ -187,12 +161,12 @@ def test_the_hand_pilot_applies_the_controls_clipped_and_notes_the_liftoff():
     fdm = RecordingFdm()
     controls = [Controls(elevator=-2.0, throttle=1.5, brakes=float("nan"), flaps=0.5)]
     pilot = HandPilot(C172P, fdm, lambda: controls[0], "test")
-    pilot.step(_state(**ROLLING), 210.0)
+    pilot.step(state(**ROLLING), 210.0)
     assert fdm.last == dict(
         elevator=-1.0, aileron=0.0, rudder=0.0, throttle=1.0, brakes=0.0, flaps=0.5, gear_down=True
     )
     for k in range(60):
-        pilot.step(_state(**FLYING), 215.0 + k * 0.01)
+        pilot.step(state(**FLYING), 215.0 + k * 0.01)
     assert pilot.liftoff_s == 215.0 and pilot.liftoff_speed_mps == 40.0
     assert pilot.phase_name == "hand-flown" and pilot.phase_starts == [("hand-flown", 210.0)]
 
@@ -208,16 +182,16 @@ def test_the_hand_pilot_applies_the_controls_clipped_and_notes_the_liftoff():
 def test_a_crash_ends_a_hand_flown_flight(last, message):
     pilot = HandPilot(C172P, RecordingFdm(), Controls, "test")
     for k in range(100):
-        pilot.step(_state(**FLYING), 220.0 + k * 0.01)
+        pilot.step(state(**FLYING), 220.0 + k * 0.01)
     with pytest.raises(FlightError, match=message):
-        pilot.step(_state(**last), 221.0)
+        pilot.step(state(**last), 221.0)
 
 
 def test_a_gentle_touchdown_is_no_crash():
     pilot = HandPilot(C172P, RecordingFdm(), Controls, "test")
     for k in range(100):
-        pilot.step(_state(**FLYING), 220.0 + k * 0.01)
-    pilot.step(_state(**dict(ROLLING, v_up_mps=-(CRASH_SINK_MPS - 0.5))), 221.0)
+        pilot.step(state(**FLYING), 220.0 + k * 0.01)
+    pilot.step(state(**dict(ROLLING, v_up_mps=-(CRASH_SINK_MPS - 0.5))), 221.0)
 
 
 def test_the_panel_shows_the_instruments_the_keys_and_the_pitch_warning():
@@ -225,11 +199,11 @@ def test_the_panel_shows_the_instruments_the_keys_and_the_pitch_warning():
     for key in [ord("+")] * 3 + [keyboard.curses.KEY_DOWN] * 3 + [ord("b")]:
         panel.press(key)
     assert panel.controls() == Controls(elevator=-0.15, throttle=0.15, brakes=0.0)
-    climbing = _state(**dict(FLYING, theta_rad=math.radians(16.0)))
+    climbing = state(**dict(FLYING, theta_rad=math.radians(16.0)))
     text = "\n".join(line for line, _ in panel.lines(climbing, 250.0))
     for label in ("pitch", "bank", "heading", "airspeed", "altitude", "vertical speed"):
         assert label in text
     assert "WARNING: PITCH +16.0 DEG, ABOVE 15 DEG" in text and "thrust     15 %" in text
-    level = "\n".join(line for line, _ in panel.lines(_state(**FLYING), 250.0))
+    level = "\n".join(line for line, _ in panel.lines(state(**FLYING), 250.0))
     assert "WARNING" not in level and "ALIGNING" not in level
     assert "ALIGNING:  10.0 s left" in "\n".join(line for line, _ in panel.lines(climbing, 200.0))

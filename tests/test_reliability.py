@@ -406,6 +406,19 @@ def test_a_flags_numbers_are_ascii_decimals_as_in_a_log(rest, capsys, value):
     assert files_of(rest) == before
 
 
+def test_a_folder_a_command_may_not_replace_is_named_in_one_line(rest, capsys, tmp_path):
+    """allan into a folder of someone else's files (the shared atomic.directory refuses it;
+    it used to print "ins_sim: : ... exists")."""
+    assert run_cli(capsys, "corrupt", rest, "--preset", "tactical", "--name", "t")[0] == 0
+    occupied = tmp_path / "occupied"
+    occupied.mkdir()
+    (occupied / "notes.txt").write_text("mine\n")
+    status, _, err = run_cli(capsys, "allan", rest, "--imu", "t", "--out", occupied)
+    assert status == 2
+    one_line(err, f"ins_sim: {occupied}: exists and is not a folder this command may replace")
+    assert files_of(occupied) == ["notes.txt"]
+
+
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
     script = (
         "import signal, threading, os, sys\n"

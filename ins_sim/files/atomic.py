@@ -19,6 +19,8 @@ import tempfile
 import threading
 from pathlib import Path
 
+from ins_sim.exceptions import InputError
+
 TEMP_SUFFIX = ".ins_sim-tmp"
 TEMP_NAME = re.compile(r"\..+\.(\d+)\.[^.]+" + re.escape(TEMP_SUFFIX) + r"\Z")
 HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -170,12 +172,14 @@ def directory(path, replaceable=lambda existing: True):
     """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
 
     ``replaceable(path)`` says whether an existing ``path`` may be replaced (checked before
-    anything is written; FileExistsError otherwise). On an exception the temporary folder is
-    removed and ``path`` is left as it was. The folder gets 0777 less the umask.
+    anything is written; InputError naming ``path`` otherwise). On an exception the temporary
+    folder is removed and ``path`` is left as it was. The folder gets 0777 less the umask.
     """
     path = Path(path)
     if path.exists() and not (path.is_dir() and replaceable(path)):
-        raise FileExistsError(f"{path} exists and is not a folder this command may replace")
+        raise InputError(
+            path, "exists and is not a folder this command may replace; remove it or give --out"
+        )
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(
         tempfile.mkdtemp(prefix=f".{path.name}.{os.getpid()}.", suffix=TEMP_SUFFIX, dir=path.parent)

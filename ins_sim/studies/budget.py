@@ -18,29 +18,18 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ins_sim.exceptions import InputError
-from ins_sim.files import imu_log, runs, tables
+from ins_sim.files import imu_log, tables
 from ins_sim.nav.navigator import navigate
 from ins_sim.scoring import nav_errors
 from ins_sim.scoring.pipeline import increments_of
 from ins_sim.sensors.altimeter import altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
-from ins_sim.studies.common import StudyResult, markdown_table, report_samples, thin
+from ins_sim.studies.common import StudyResult, flight_input, markdown_table, report_samples, thin
 
 DEFAULT_PRESET = "tactical"
 BUDGET_MIN = (1, 5, 10, 30, 60)
 """Navigation times (min) of the table, and the end of the flight."""
 VERTICAL = "baro3"
-
-
-def flight_input(run_dir):
-    """The resolved run; InputError unless it is a run directory with truth.csv."""
-    if run_dir is None:
-        raise InputError("study budget", "give a run directory with truth.csv, e.g. runs/cruise-1h")
-    inp = runs.resolve(run_dir)
-    if inp.truth_path is None:
-        raise InputError(run_dir, f"the budget study needs a run directory with {runs.TRUTH_NAME}")
-    return inp
 
 
 def errors_of(truth, frame):
@@ -53,7 +42,7 @@ def errors_of(truth, frame):
 def run(run_dir=None, preset=DEFAULT_PRESET):
     """The four lines of the budget of the flight in ``run_dir``, with the sensor errors of
     ``preset`` (a name of sensors.presets.PRESETS) on the last."""
-    inp = flight_input(run_dir)
+    inp = flight_input(run_dir, "budget")
     sensor_errors = errors_from_mapping({"preset": preset}, "--preset")
     log = imu_log.read_log(inp.imu_path, inp.rate_hz)
     truth = tables.read_csv(inp.truth_path)

@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ins_sim.files import atomic
+from ins_sim.exceptions import InputError
+from ins_sim.files import atomic, runs
 from ins_sim.report.plots import png_bytes
 
 ALIGN_S = 180.0
@@ -32,6 +33,19 @@ class StudyResult:
     table: pd.DataFrame
     figure: Figure
     markdown: str
+
+
+def flight_input(run_dir, study):
+    """The resolved run (files.runs.NavigateInput) a flight study works on; InputError unless
+    ``run_dir`` is a run directory with truth.csv (the truth its comparisons need)."""
+    if run_dir is None:
+        raise InputError(
+            f"study {study}", "give a run directory with truth.csv, e.g. runs/cruise-1h"
+        )
+    inp = runs.resolve(run_dir)
+    if inp.truth_path is None:
+        raise InputError(run_dir, f"the {study} study needs a run directory with {runs.TRUTH_NAME}")
+    return inp
 
 
 def sample_at(t_s, time_s):

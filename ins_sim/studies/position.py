@@ -22,8 +22,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ins_sim.constants import DEG_RAD, EARTH_RATE_RADPS, HOUR_S, IMU_RATE_HZ, MG_MPS2, WGS84_A_M
-from ins_sim.exceptions import InputError
-from ins_sim.files import imu_log, runs, tables
+from ins_sim.files import imu_log, tables
 from ins_sim.files.imu_log import ImuLog
 from ins_sim.files.runs import StartPoint
 from ins_sim.files.tables import match_times
@@ -36,6 +35,7 @@ from ins_sim.studies.common import (
     ALIGN_S,
     DURATION_S,
     StudyResult,
+    flight_input,
     markdown_table,
     report_samples,
     thin,
@@ -115,22 +115,13 @@ def forced_schuler_m(t_s, force_en_mps2, lat_rad):
     return rho.real, rho.imag
 
 
-def flight_input(run_dir):
-    """The resolved run of a flight case; InputError unless it has truth (for the attitude)."""
-    inp = runs.resolve(run_dir)
-    if inp.truth_path is None:
-        raise InputError(
-            run_dir, f"the position study in flight needs {runs.TRUTH_NAME} beside the log"
-        )
-    return inp
-
-
-def flight_cases(run_dir):
+def flight_cases(run_dir, inp=None):
     """(rows, curves) of the accelerometer biases on a flight: the difference between the
     navigation of the biased and of the ideal log, against forced_schuler_m driven by the
     bias resolved in geographic axes with the true attitude. Both runs use the baro3 loop on
-    the truth height, so that the unstable vertical channel stays out of the comparison."""
-    inp = flight_input(run_dir)
+    the truth height, so that the unstable vertical channel stays out of the comparison.
+    ``inp``: the run already resolved (studies.common.flight_input)."""
+    inp = inp or flight_input(run_dir, "position")
     log = imu_log.read_log(inp.imu_path, inp.rate_hz)
     truth = tables.read_csv(inp.truth_path)
     heights = altimeter_m(truth, log.t_s)
@@ -200,8 +191,7 @@ def flight_cases(run_dir):
 def run(run_dir=None, duration_s=DURATION_S):
     """The four cases on a stationary hour; with run_dir (a flight, e.g. runs/cruise-1h), the
     accelerometer biases on that flight too."""
-    if run_dir is not None:
-        flight_input(run_dir)
+    inp = None if run_dir is None else flight_input(run_dir, "position")
     rows, curves = [], []
     for term, unit, value in CASES:
         t, north = simulate_north_m(term, value, duration_s)
@@ -227,7 +217,7 @@ def run(run_dir=None, duration_s=DURATION_S):
     )
     flight_curves = []
     if run_dir is not None:
-        more, flight_curves = flight_cases(run_dir)
+        more, flight_curves = flight_cases(run_dir, inp)
         rows += more
     table = pd.DataFrame(rows)
     return StudyResult(

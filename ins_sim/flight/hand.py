@@ -15,7 +15,7 @@ half its height on the gear: the aircraft lies on its side or its back).
 from dataclasses import dataclass
 
 from ins_sim.flight.jsbsim_fdm import FIELD
-from ins_sim.flight.pilot import FlightError, Liftoff
+from ins_sim.flight.pilot import Flier, FlightError
 
 ALT, V_UP, AGL, WOW = FIELD["alt_m"], FIELD["v_up_mps"], FIELD["h_agl_m"], FIELD["wow"]
 CRASH_SINK_MPS = 3.05
@@ -50,7 +50,7 @@ def _clip(x, low, high):
     return low if x < low else high if x > high else x
 
 
-class HandPilot:
+class HandPilot(Flier):
     """Puts ``controls()`` (a callable returning Controls) on ``fdm`` each sample after the
     alignment; ``name`` (fgfs, keyboard) is the pilot run.json records."""
 
@@ -58,29 +58,12 @@ class HandPilot:
     phase_names = (PHASE_NAME,)
 
     def __init__(self, aircraft, fdm, controls, name):
+        super().__init__()
         self.aircraft = aircraft
         self.fdm = fdm
         self.controls = controls
         self.name = name
-        self.index = -1
-        self.phase_starts = []
-        self.liftoff = Liftoff()
         self._on_ground = True
-
-    @property
-    def phase_name(self):
-        """'alignment', then PHASE_NAME."""
-        return PHASE_NAME if self.index >= 0 else "alignment"
-
-    @property
-    def liftoff_s(self):
-        """Lift-off time, s (None before)."""
-        return self.liftoff.t_s
-
-    @property
-    def liftoff_speed_mps(self):
-        """Calibrated airspeed at lift-off, m/s (None before)."""
-        return self.liftoff.speed_mps
 
     def step(self, s, t_s):
         """Watch state ``s`` at t_s for a crash, then apply the person's controls. Never

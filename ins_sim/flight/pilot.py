@@ -77,19 +77,47 @@ def _clip(x, low, high):
     return low if x < low else high if x > high else x
 
 
-class Pilot:
+class Flier:
+    """What fly.fly reads of whoever flies after the alignment: the phase being flown
+    (``index`` into ``phase_names``, -1 during the alignment), each phase's start, the
+    lift-off. Subclasses set ``phase_names``, ``name`` and ``keeps_crash``."""
+
+    phase_names = ()
+
+    def __init__(self):
+        self.index = -1
+        self.phase_starts = []
+        self.liftoff = Liftoff()
+
+    @property
+    def phase_name(self):
+        """Name of the phase being flown ('alignment' before the first)."""
+        return self.phase_names[self.index] if self.index >= 0 else "alignment"
+
+    @property
+    def liftoff_s(self):
+        """Lift-off time, s (None before)."""
+        return self.liftoff.t_s
+
+    @property
+    def liftoff_speed_mps(self):
+        """Calibrated airspeed at lift-off, m/s (None before)."""
+        return self.liftoff.speed_mps
+
+
+class Pilot(Flier):
     """Flies ``phases`` (scenario.Phase) of ``aircraft`` through ``fdm`` (jsbsim_fdm.Fdm),
     one ``step`` per sample of dt_s seconds."""
 
     def __init__(self, aircraft, phases, fdm, dt_s):
+        super().__init__()
         self.aircraft = aircraft
         self.g = aircraft.gains
         self.phases = phases
+        self.phase_names = tuple(p.name for p in phases)
+        """Names of the phases, in order (the truth's phase column after 'alignment')."""
         self.fdm = fdm
         self.dt_s = dt_s
-        self.index = -1
-        self.phase_starts = []
-        self.liftoff = Liftoff()
         self._flaps_out = False
         self._gear_down = True
         self._heading_rad = None
@@ -104,29 +132,9 @@ class Pilot:
     """A failed scripted flight writes nothing (fly.fly raises FlightError)."""
 
     @property
-    def phase_name(self):
-        """Name of the phase being flown ('alignment' before the first)."""
-        return self.phases[self.index].name if self.index >= 0 else "alignment"
-
-    @property
-    def phase_names(self):
-        """Names of the phases, in order (the truth's phase column after 'alignment')."""
-        return tuple(p.name for p in self.phases)
-
-    @property
     def airborne(self):
         """True once the aircraft has lifted off."""
         return self.liftoff.airborne
-
-    @property
-    def liftoff_s(self):
-        """Lift-off time, s (None before)."""
-        return self.liftoff.t_s
-
-    @property
-    def liftoff_speed_mps(self):
-        """Calibrated airspeed at lift-off, m/s (None before)."""
-        return self.liftoff.speed_mps
 
     def step(self, s, t_s):
         """Fly one sample from state ``s`` at time t_s; True when the last phase is done."""

@@ -40,6 +40,7 @@ from numba import njit
 from ins_sim import constants as c
 from ins_sim.constants import ARCMIN_RAD, DEG_RAD, EARTH_RATE_RADPS, HOUR_S, PPM, SQRT_HOUR_S
 from ins_sim.nav.attitude import attitude_matrix
+from ins_sim.nav.earth import earth_rate_enu_radps, radii_m, transport_rate_enu_radps
 from ins_sim.nav.vertical import loop_gains
 from ins_sim.sensors.error_model import markov_coefficients, walk_coefficients
 
@@ -84,16 +85,14 @@ def navigation_jacobian(lat_rad, alt_m, v_enu_mps, f_enu_mps2, gains=(0.0, 0.0, 
     s, co = np.sin(lat), np.cos(lat)
     t = s / co
     w2 = 1.0 - e2 * s * s
-    r_e = a / np.sqrt(w2)
-    r_n = a * (1.0 - e2) / w2**1.5
+    r_e, r_n = radii_m(lat)
     dr_e = a * e2 * s * co / w2**1.5  # d R_E / d phi
     dr_n = 3.0 * a * (1.0 - e2) * e2 * s * co / w2**2.5  # d R_N / d phi
     re, rn = r_e + alt, r_n + alt
     ve, vn = v[:, 0], v[:, 1]
     n = len(lat)
-    zero = np.zeros(n)
-    omega = np.column_stack([-vn / rn, ve / re, ve * t / re])  # eq. 3.6
-    earth = np.column_stack([zero, u * co, u * s])
+    omega = transport_rate_enu_radps(lat, alt, v)  # eq. 3.6
+    earth = earth_rate_enu_radps(lat, u)
     d_omega_v = np.zeros((n, 3, 3))  # d Omega_x / d (V_E, V_N, V_U)
     d_omega_v[:, 0, 1] = -1.0 / rn
     d_omega_v[:, 1, 0] = 1.0 / re
@@ -423,10 +422,7 @@ def _at_grid(out_P, out_m, lt, lat, alt, lay):
     """The Model of OUTPUTS from the states at the grid: metres North, East, Up on the
     ellipsoid ((R_N + h) dphi, (R_E + h) cos(phi) dlambda, dh), dV, and the angles' errors
     in arcmin (angle_jacobian)."""
-    s = np.sin(lat)
-    w2 = 1.0 - c.WGS84_E2 * s * s
-    r_e = c.WGS84_A_M / np.sqrt(w2)
-    r_n = c.WGS84_A_M * (1.0 - c.WGS84_E2) / w2**1.5
+    r_e, r_n = radii_m(lat)
     C = np.zeros((len(lat), 9, lay.n_states))
     C[:, 0, 6] = r_n + alt
     C[:, 1, 7] = (r_e + alt) * np.cos(lat)

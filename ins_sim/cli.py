@@ -18,18 +18,49 @@ from pathlib import Path
 from ins_sim.exceptions import InputError
 
 
-def _navigate(args):
-    from ins_sim import api
+def _add_altimeter_flags(p, seed):
+    """The altimeter's flags of the baro modes (navigate with its noise seed; montecarlo draws
+    the noise per run)."""
+    from ins_sim.constants import BARO_LOOP_TIME_S
+
+    p.add_argument("--baro-bias-m", type=float, default=0.0, help="altimeter bias, m (default 0)")
+    p.add_argument(
+        "--baro-noise-m",
+        type=float,
+        default=0.0,
+        help="altimeter white noise, sigma per sample, m"
+        + (" (default 0)" if seed else ", drawn per run (default 0)"),
+    )
+    if seed:
+        p.add_argument(
+            "--baro-seed", type=int, default=0, help="seed of the altimeter noise (default 0)"
+        )
+    p.add_argument(
+        "--baro-time-s",
+        type=float,
+        default=BARO_LOOP_TIME_S,
+        help=f"time constant of the loops' repeated root, s (default {BARO_LOOP_TIME_S:g})",
+    )
+
+
+def _altimeter(args):
+    """The sensors.altimeter.Altimeter of the flags of _add_altimeter_flags, each checked."""
     from ins_sim.files import checks
     from ins_sim.nav.vertical import BARO_TIME_LIMITS_S
     from ins_sim.sensors.altimeter import Altimeter
 
-    altimeter = Altimeter(
+    return Altimeter(
         bias_m=checks.flag(args.baro_bias_m, "--baro-bias-m", "m", -BARO_MAX_M, BARO_MAX_M),
         noise_m=checks.flag(args.baro_noise_m, "--baro-noise-m", "m", 0.0, BARO_MAX_M),
-        seed=checks.check_seed(args.baro_seed, "--baro-seed"),
+        seed=checks.check_seed(getattr(args, "baro_seed", 0), "--baro-seed"),
         time_s=checks.flag(args.baro_time_s, "--baro-time-s", "s", *BARO_TIME_LIMITS_S),
     )
+
+
+def _navigate(args):
+    from ins_sim import api
+
+    altimeter = _altimeter(args)
     result = api.navigate(
         args.path,
         imu=args.imu,
@@ -380,7 +411,6 @@ def _add_replay(sub):
 
 
 def _add_navigate(sub):
-    from ins_sim.constants import BARO_LOOP_TIME_S
     from ins_sim.nav.earth import GRAVITY_MODELS
     from ins_sim.nav.navigator import METHODS
     from ins_sim.nav.start import INITS
@@ -434,22 +464,7 @@ def _add_navigate(sub):
         help="vertical channel: free (the manual's), baro2 or baro3 "
         "(loops fed by an altimeter made from truth.csv)",
     )
-    p.add_argument("--baro-bias-m", type=float, default=0.0, help="altimeter bias, m (default 0)")
-    p.add_argument(
-        "--baro-noise-m",
-        type=float,
-        default=0.0,
-        help="altimeter white noise, sigma per sample, m (default 0)",
-    )
-    p.add_argument(
-        "--baro-seed", type=int, default=0, help="seed of the altimeter noise (default 0)"
-    )
-    p.add_argument(
-        "--baro-time-s",
-        type=float,
-        default=BARO_LOOP_TIME_S,
-        help=f"time constant of the loops' repeated root, s (default {BARO_LOOP_TIME_S:g})",
-    )
+    _add_altimeter_flags(p, seed=True)
     p.add_argument(
         "--out",
         type=Path,
@@ -519,7 +534,6 @@ def _count_bar(stream):
 def _montecarlo(args):
     from ins_sim.files import runs
     from ins_sim.montecarlo import runner
-    from ins_sim.sensors.altimeter import Altimeter
 
     errors = _errors_of(args, "montecarlo")
     run_dir = runs.latest_run() if args.path is None else args.path
@@ -545,9 +559,7 @@ def _montecarlo(args):
             out=args.out,
             gravity=args.gravity,
             vertical=args.vertical,
-            altimeter=Altimeter(
-                bias_m=args.baro_bias_m, noise_m=args.baro_noise_m, time_s=args.baro_time_s
-            ),
+            altimeter=_altimeter(args),
             step_s=args.step_s,
             workers=args.workers,
             scheduler=args.scheduler,
@@ -604,7 +616,6 @@ def _add_allan(sub):
 
 
 def _add_montecarlo(sub):
-    from ins_sim.constants import BARO_LOOP_TIME_S
     from ins_sim.nav.earth import GRAVITY_MODELS
     from ins_sim.nav.vertical import VERTICAL_MODES
 
@@ -629,19 +640,7 @@ def _add_montecarlo(sub):
         default="free",
         help="vertical channel: free, baro2 or baro3 (altimeter from truth.csv)",
     )
-    p.add_argument("--baro-bias-m", type=float, default=0.0, help="altimeter bias, m (default 0)")
-    p.add_argument(
-        "--baro-noise-m",
-        type=float,
-        default=0.0,
-        help="altimeter white noise, sigma per sample, m, drawn per run (default 0)",
-    )
-    p.add_argument(
-        "--baro-time-s",
-        type=float,
-        default=BARO_LOOP_TIME_S,
-        help=f"time constant of the loops' repeated root, s (default {BARO_LOOP_TIME_S:g})",
-    )
+    _add_altimeter_flags(p, seed=False)
     p.add_argument(
         "--step-s",
         type=float,

@@ -419,6 +419,16 @@ def test_a_folder_a_command_may_not_replace_is_named_in_one_line(rest, capsys, t
     assert files_of(occupied) == ["notes.txt"]
 
 
+def test_montecarlo_checks_the_altimeter_flags_as_navigate_does(rest, capsys):
+    before = files_of(rest)
+    status, _, err = run_cli(
+        capsys, "montecarlo", rest, "--runs", "2", "--vertical", "baro3", "--baro-bias-m", "1e9"
+    )
+    assert status == 2
+    one_line(err, "--baro-bias-m: 1e+09 m is outside [-10000, 10000] m")
+    assert files_of(rest) == before
+
+
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
     script = (
         "import signal, threading, os, sys\n"

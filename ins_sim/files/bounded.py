@@ -33,6 +33,22 @@ BLANKS = re.compile(r"[ \t]+")
 BLANKS_OR_COMMA = re.compile(r"[ \t]*,[ \t]*|[ \t]+")
 
 
+def line_of_row(path, row, first_line):
+    """``file:line`` of data row ``row`` (0-based) of a file whose rows start at line
+    ``first_line`` (1-based); blank lines are not rows, a leading byte-order mark is dropped.
+    For messages about a file already read within bounds; the bare path if it has fewer rows."""
+    k = -1
+    with open(path, "rb") as f:
+        for number, raw in enumerate(f, start=1):
+            if number == 1 and raw.startswith(BOM):
+                raw = raw[len(BOM) :]
+            if number >= first_line and raw.strip():
+                k += 1
+                if k == row:
+                    return f"{path}:{number}"
+    return str(path)
+
+
 def open_error(path, exc):
     """The InputError of a file that cannot be opened or read."""
     if isinstance(exc, FileNotFoundError):

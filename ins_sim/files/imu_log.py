@@ -23,6 +23,7 @@ from ins_sim.files.bounded import (
     fields_of,
     give_back_memory,
     is_number,
+    line_of_row,
 )
 from ins_sim.files.fixed_point import format_table
 
@@ -128,13 +129,7 @@ def _find_bad_line(path, first_data):
 
 def _line_of(path, first_data, sample):
     """file:line of data sample ``sample`` (blank lines are not samples)."""
-    k = -1
-    for number, line in _lines(path, first_data + 1):
-        if line.strip():
-            k += 1
-            if k == sample:
-                return f"{path}:{number}"
-    return str(path)
+    return line_of_row(path, sample, first_data + 1)
 
 
 def _parse(path, first_data):

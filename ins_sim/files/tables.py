@@ -15,7 +15,13 @@ import pandas as pd
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, checks
-from ins_sim.files.bounded import check_lines, give_back_memory, open_error, read_settings_text
+from ins_sim.files.bounded import (
+    check_lines,
+    give_back_memory,
+    line_of_row,
+    open_error,
+    read_settings_text,
+)
 from ins_sim.files.fixed_point import format_table
 
 NAV_COLUMNS = (
@@ -181,14 +187,7 @@ Dead Sea's floor to 1000 km, speeds under 10 km/s."""
 
 def _line_of_row(path, row):
     """file:line of data row ``row`` of a CSV with one header line (blank lines skipped)."""
-    k = -1
-    with open(path, "rb") as f:
-        for number, raw in enumerate(f, start=1):
-            if number > 1 and raw.strip():
-                k += 1
-                if k == row:
-                    return f"{path}:{number}"
-    return str(path)
+    return line_of_row(path, row, 2)
 
 
 def read_csv(path, required=NAV_COLUMNS, extra=None):

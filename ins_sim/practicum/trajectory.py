@@ -32,6 +32,7 @@ from ins_sim.files.bounded import (
     check_number,
     fields_of,
     is_number,
+    line_of_row,
     open_error,
 )
 from ins_sim.files.tables import NAV_COLUMNS, rows_at, time_keys
@@ -81,13 +82,7 @@ class Trajectory:
 
     def line_of(self, row):
         """``file:line`` of data row ``row`` (blank lines are not rows)."""
-        k = -1
-        for number, raw in _raw_lines(self.path):
-            if number >= self.first_line and raw.strip():
-                k += 1
-                if k == row:
-                    return f"{self.path}:{number}"
-        return str(self.path)
+        return line_of_row(self.path, row, self.first_line)
 
 
 def _raw_lines(path):

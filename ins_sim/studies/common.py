@@ -44,7 +44,7 @@ def flight_input(run_dir, study):
         )
     inp = runs.resolve(run_dir)
     if inp.truth_path is None:
-        raise InputError(run_dir, f"the {study} study needs a run directory with {runs.TRUTH_NAME}")
+        raise InputError(run_dir, f"the {study} study needs {runs.TRUTH_NAME} in the run directory")
     return inp
 
 

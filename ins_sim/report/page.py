@@ -210,7 +210,7 @@ def build(scored, settings, navigation):
         f"<figcaption><b>What you see.</b> {html.escape(words[name])}</figcaption></figure>"
         for name, heading in PANEL_TITLES.items()
     )
-    colours = plots.phase_colours(plots.phases(truth_rows, nav_time_s))
+    colours = plots.phase_colours(overview.facts["phases"])
     page_text = document(
         title,
         [

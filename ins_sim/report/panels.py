@@ -72,7 +72,7 @@ class TimeAxis:
 class Overview:
     """The multi-panel Figure, its panels by name (Axes), and what the captions need of the
     drawing: the track's magnification, each error panel's display unit, whether the height
-    axis keeps to the truth (altitude_clipped)."""
+    axis keeps to the truth (altitude_clipped), the flight phases drawn (phases: plots.phases)."""
 
     figure: Figure
     panels: dict
@@ -300,6 +300,7 @@ def overview_figure(truth_rows, nav_rows, err, title, notes, liftoff_s=None, ver
         "magnification": draw_track(panels["track"], truth_rows, err, axis),
         "altitude_clipped": draw_altitude(panels["altitude"], truth_rows, nav_rows, axis),
         "units": {},
+        "phases": axis.spans,
     }
     for name, (columns, kind, quantity, panel_title) in PANELS.items():
         note = vertical_note if name == "vertical" else None

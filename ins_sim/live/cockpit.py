@@ -60,16 +60,15 @@ class FlightGearCockpit:
             f"waiting for FlightGear's controls on {address.local}:{address.controls_port} "
             "(start fgfs as above)"
         )
-        waited_s = 0.0
+        told_s = self.clock()
         while not self.receiver.poll():
             if stopped():
                 raise FlightError("alignment", 0.0, "stopped before FlightGear answered")
             send_state()
             time.sleep(WAIT_PACKET_S)
-            waited_s += WAIT_PACKET_S
-            if waited_s >= WAIT_MESSAGE_EVERY_S:
+            if self.clock() - told_s >= WAIT_MESSAGE_EVERY_S:
                 say("still waiting for FlightGear's controls")
-                waited_s = 0.0
+                told_s = self.clock()
         self._last_packet_s = self.clock()
         self._controls = controls_of(self.receiver.latest)
         say("FlightGear answered")

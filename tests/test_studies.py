@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from ins_sim import cli
+from ins_sim.nav.attitude import attitude_matrix
 from ins_sim.nav.vertical import VERTICAL_RATE_RADPS
 from ins_sim.studies import alignment, attitude, position, vertical
 
@@ -43,7 +44,7 @@ def test_attitude_study_poisson_equation():
 
 
 def test_beta_from_a_known_small_rotation():
-    L = attitude.attitude_matrix(np.array([0.3]), np.array([0.1]), np.array([-0.2]))
+    L = attitude_matrix(np.array([0.3]), np.array([0.1]), np.array([-0.2]))
     beta = np.array([2e-6, -1e-6, 3e-6])
     hat = np.array([[0, beta[2], -beta[1]], [-beta[2], 0, beta[0]], [beta[1], -beta[0], 0]])
     np.testing.assert_allclose(attitude.beta_from((np.eye(3) + hat) @ L, L)[0], beta, rtol=1e-9)

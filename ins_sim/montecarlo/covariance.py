@@ -39,7 +39,7 @@ from numba import njit
 
 from ins_sim import constants as c
 from ins_sim.constants import ARCMIN_RAD, DEG_RAD, EARTH_RATE_RADPS, HOUR_S, PPM, SQRT_HOUR_S
-from ins_sim.nav.attitude import attitude_matrix
+from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.earth import earth_rate_enu_radps, radii_m, transport_rate_enu_radps
 from ins_sim.nav.vertical import loop_gains
 from ins_sim.sensors.error_model import markov_coefficients, walk_coefficients
@@ -361,9 +361,7 @@ def covariance_model(
     n = len(t_s)
     dt_mean_s = float(t_s[-1] - t_s[0]) / (n - 1)
     dt_s = np.append(np.diff(t_s), dt_mean_s)
-    L = attitude_matrix(
-        *(np.radians(truth_rows[k].to_numpy()) for k in ("psi_deg", "theta_deg", "gamma_deg"))
-    )
+    L = frame_matrices(truth_rows)
     lt = np.ascontiguousarray(np.transpose(L, (0, 2, 1)))
     f_z = np.asarray(log.f_mps2, dtype=float)
     omega_z = np.radians(np.asarray(log.omega_dps, dtype=float))

@@ -144,6 +144,17 @@ def attitude_angles(L):
     return out[..., 0], out[..., 1], out[..., 2]
 
 
+def frame_matrices(frame):
+    """The attitude matrices L (n, 3, 3), eq. 2.2, of the rows of a table with psi_deg,
+    theta_deg, gamma_deg (tables.NAV_COLUMNS: truth.csv, nav.csv)."""
+    return attitude_matrix(
+        *(
+            np.radians(frame[c].to_numpy(dtype=np.float64))
+            for c in ("psi_deg", "theta_deg", "gamma_deg")
+        )
+    )
+
+
 def wrap_rad(angle_rad):
     """Wrap one angle (a float, rad) to [-pi, pi): plain float arithmetic, for the per-sample
     loops (the pilot's heading, the packets' Euler rates)."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from ins_sim.exceptions import InputError
 from ins_sim.files.tables import time_keys
-from ins_sim.nav.attitude import attitude_matrix
+from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.earth import (
     GRAVITY_MODELS,
     earth_rate_enu_radps,
@@ -78,12 +78,7 @@ def _forces(truth, log, rows):
     """(measured, implied) specific forces (m, 3) of the samples ``rows`` (a slice), in
     geographic axes: the log's turned by the truth's attitude, and the truth's own."""
     part = truth.iloc[rows.start : rows.stop + 1]
-    L = attitude_matrix(
-        *(
-            np.radians(part[c].to_numpy(dtype=np.float64)[:-1])
-            for c in ("psi_deg", "theta_deg", "gamma_deg")
-        )
-    )
+    L = frame_matrices(part.iloc[:-1])
     return np.einsum("nij,ni->nj", L, log.f_mps2[rows]), implied_force_enu_mps2(part)
 
 

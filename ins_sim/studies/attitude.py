@@ -23,7 +23,7 @@ from ins_sim.files import imu_log, runs
 from ins_sim.files.imu_log import ImuLog
 from ins_sim.files.runs import StartPoint
 from ins_sim.flight.stationary import stationary
-from ins_sim.nav.attitude import attitude_matrix, rotation_exp
+from ins_sim.nav.attitude import frame_matrices, rotation_exp
 from ins_sim.nav.earth import earth_rate_enu_radps, transport_rate_enu_radps
 from ins_sim.nav.navigator import alignment_samples, navigate
 from ins_sim.studies.common import ALIGN_S, LAT_DEG, StudyResult, markdown_table, sample_at, thin
@@ -62,12 +62,6 @@ def beta_from(L_computed, L_reference):
     )
 
 
-def matrices(frame):
-    return attitude_matrix(
-        *(np.radians(frame[c].to_numpy()) for c in ("psi_deg", "theta_deg", "gamma_deg"))
-    )
-
-
 def run(run_dir=None):
     """Bias the gyros of a log after its alignment; compare the navigator's beta with the
     Poisson equation integrated along the same run. run_dir: a flight (default: a synthetic
@@ -88,7 +82,7 @@ def run(run_dir=None):
     biased = navigate(
         ImuLog(log.t_s, omega_biased, log.f_mps2), start, align_s, rate_hz=rate_hz
     ).frame
-    L, L_b = matrices(ideal), matrices(biased)
+    L, L_b = frame_matrices(ideal), frame_matrices(biased)
     beta_sim = beta_from(L_b, L)
     dw_x = frame_rate_radps(biased) - frame_rate_radps(ideal)
     omega = np.radians(log.omega_dps[n0:])

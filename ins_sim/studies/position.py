@@ -27,7 +27,7 @@ from ins_sim.files.imu_log import ImuLog
 from ins_sim.files.runs import StartPoint
 from ins_sim.files.tables import match_times
 from ins_sim.flight.stationary import stationary
-from ins_sim.nav.attitude import attitude_matrix
+from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.earth import gravity_manual_mps2, position_errors_m, radii_m
 from ins_sim.nav.navigator import alignment_samples, navigate
 from ins_sim.sensors.altimeter import altimeter_m
@@ -150,9 +150,7 @@ def flight_cases(run_dir, inp=None):
 
     ideal = navigated(log.f_mps2)
     t_rows, _ = match_times(truth, pd.DataFrame({"t_s": log.t_s[n0:]}))
-    L_true = attitude_matrix(
-        *(np.radians(t_rows[c].to_numpy()) for c in ("psi_deg", "theta_deg", "gamma_deg"))
-    )
+    L_true = frame_matrices(t_rows)
     t = t_rows["t_s"].to_numpy() - t_rows["t_s"].iloc[0]
     lat = math.radians(inp.start.lat_deg)
     rows, curves = [], []

@@ -23,7 +23,7 @@ def navigate_run(inp, method="manual", gravity="manual", vertical="free", altime
     (consistency.check_truth); the baro vertical modes build their altimeter (default: the
     true height) from it; ``more`` goes to nav.navigator.navigate (init)."""
     altimeter = altimeter or Altimeter()
-    increments = increments_of(inp)
+    increments_of(inp)  # a bad run.json key is named before the log is read
     log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
     truth = None
     if inp.truth_path is not None:
@@ -41,23 +41,35 @@ def navigate_run(inp, method="manual", gravity="manual", vertical="free", altime
                 "beside the log",
             )
         heights = altimeter_m(truth, log.t_s, altimeter, where=inp.truth_path)
-    result = navigate(
+    result = navigate_log(
+        inp,
         log,
-        inp.start,
-        inp.align_s,
+        truth,
         method=method,
         gravity=gravity,
-        rate_hz=inp.rate_hz,
-        where=inp.imu_path,
         vertical=vertical,
         altimeter_m=heights,
         baro_time_s=altimeter.time_s,
-        truth=truth,
-        truth_where=inp.truth_path,
-        increments=increments,
         **more,
     )
     return result, truth
+
+
+def navigate_log(inp, log, truth, **options):
+    """nav.navigator.navigate of ``log`` (the input's own, or one made from it) with what the
+    resolved input fixes: start point, alignment time, rate, the file names of messages, the
+    truth (for --init truth) and the increments of run.json; ``options`` are the rest."""
+    return navigate(
+        log,
+        inp.start,
+        inp.align_s,
+        rate_hz=inp.rate_hz,
+        where=inp.imu_path,
+        truth=truth,
+        truth_where=inp.truth_path,
+        increments=increments_of(inp),
+        **options,
+    )
 
 
 def increments_in(settings):

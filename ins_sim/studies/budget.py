@@ -19,9 +19,8 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ins_sim.files import imu_log, tables
-from ins_sim.nav.navigator import navigate
 from ins_sim.scoring import nav_errors
-from ins_sim.scoring.pipeline import increments_of
+from ins_sim.scoring.pipeline import increments_of, navigate_log
 from ins_sim.sensors.altimeter import altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 from ins_sim.studies.common import StudyResult, flight_input, markdown_table, report_samples, thin
@@ -52,21 +51,16 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
     increments = increments_of(inp)
 
     def navigated(log_used, method, init, lookahead=False):
-        nav = navigate(
+        nav = navigate_log(
+            inp,
             log_used,
-            inp.start,
-            inp.align_s,
+            truth,
             method=method,
             gravity=gravity,
-            rate_hz=inp.rate_hz,
-            where=inp.imu_path,
             vertical=VERTICAL,
             altimeter_m=heights,
             init=init,
-            truth=truth,
-            truth_where=inp.truth_path,
             lookahead=lookahead,
-            increments=increments,
         )
         return errors_of(truth, nav.frame)
 

@@ -1,12 +1,13 @@
-"""Run every benchmark script ``benchmarks/bench_*.py`` in turn (``make bench``)."""
+"""Run every benchmark script ``benchmarks/bench_*.py`` in turn (``make bench``), each in a
+process of its own, so that one's state (a pinned core, numba's compiled code, a cluster)
+does not reach the next."""
 
-import runpy
+import subprocess
 import sys
 from pathlib import Path
 
-if __name__ == "__main__":  # the Monte Carlo's workers are spawned: they import this file
+if __name__ == "__main__":
     here = Path(__file__).resolve().parent
     for script in sorted(here.glob("bench_*.py")):
         print(f"== {script.name}", flush=True)
-        sys.argv = [str(script)]
-        runpy.run_path(str(script), run_name="__main__")
+        subprocess.run([sys.executable, str(script)], check=True)

@@ -13,9 +13,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from ins_sim.app.montecarlo import monte_carlo
 from ins_sim.flight.stationary import write_stationary_run
 from ins_sim.montecarlo import engine
-from ins_sim.montecarlo.runner import monte_carlo
 from ins_sim.sensors.error_model import errors_from_mapping
 
 N_RUNS = 100

@@ -18,11 +18,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from circle import circle_truth
 
-from ins_sim.files import runs
-from ins_sim.files.runs import StartPoint
+from ins_sim.app.navigate import NavigationResult, write_results
+from ins_sim.inputs.run import NavigateInput
 from ins_sim.nav.alignment import Alignment
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import Navigation
-from ins_sim.report import results
+from ins_sim.nav.start import StartPoint
 from ins_sim.scoring.nav_errors import score
 
 DURATION_S = 3600.0
@@ -44,7 +45,7 @@ def one_hour(out_dir):
         "align_s": 180.0,
         "sensor_errors": None,
     }
-    inp = runs.NavigateInput(
+    inp = NavigateInput(
         imu_path=Path(out_dir) / "imu.txt",
         truth_path=Path(out_dir) / "truth.csv",
         settings=settings,
@@ -65,9 +66,7 @@ def one_hour(out_dir):
     )
     return (
         inp,
-        Navigation(
-            alignment=alignment, frame=nav, method="manual", gravity="manual", align_s=180.0
-        ),
+        Navigation(alignment=alignment, frame=nav, config=NavigatorConfig(align_s=180.0)),
         truth,
     )
 
@@ -76,11 +75,12 @@ def bench(repeats=5):
     with tempfile.TemporaryDirectory() as tmp:
         inp, result, truth = one_hour(tmp)
         scored = score(truth, result.frame, inp.truth_path)
-        results.write_results(inp, result, scored)  # warms the caches
+        write_results(NavigationResult(inp, result, scored))  # warms the caches
         times = []
         for _ in range(repeats):
             t0 = time.perf_counter()
-            written = results.write_results(inp, result, score(truth, result.frame, inp.truth_path))
+            scored = score(truth, result.frame, inp.truth_path)
+            written = write_results(NavigationResult(inp, result, scored))
             times.append(time.perf_counter() - t0)
         sizes = {path.name: path.stat().st_size for path in written}
     return statistics.median(times), times, sizes

@@ -7,9 +7,10 @@ import statistics
 import time
 
 from ins_sim.files.imu_log import format_log
-from ins_sim.files.runs import StartPoint
 from ins_sim.flight import stationary
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.altimeter import Altimeter, altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 
@@ -58,7 +59,10 @@ def main():
     for mode in ("free", "baro2", "baro3"):
         t = median_s(
             lambda mode=mode: navigate(
-                corrupted, start, ALIGN_S, vertical=mode, altimeter_m=heights
+                corrupted,
+                start,
+                NavigatorConfig(align_s=ALIGN_S, vertical=mode),
+                altimeter_m=heights,
             )
         )
         print(

@@ -35,18 +35,23 @@ Time
 
 Layout (imports go one way, bottom to top; tests/test_layout.py enforces it)
 -----------------------------------------------------------------------------
-    constants, exceptions, files   numbers with sources; InputError; files of every kind
-    nav                            Earth, attitude, alignment, the navigators, vertical loops
-    sensors                        sensor-error model, presets, altimeter, Allan deviation
-    flight | scoring               JSBSim flights and their truth | errors against truth
-    report | live                  text tables, the HTML report, plots, result files, KML/GPX |
-                                   FlightGear and the keyboard: live flights, replays
-    studies, practicum,            the manual's study tasks; the class's hand-outs and grades;
-    montecarlo, api, cli           Monte Carlo on Dask with its covariance model and the Allan
-                                   deviation of a log; the front door; the commands
+    version, constants, exceptions,  the version; numbers with sources; InputError and how
+    parameters, files                text names a parameter; the flags' spelling; files
+    sensors                          sensor-error model, presets, the altimeter
+    nav                              Earth, attitude, alignment, the start, NavigatorConfig,
+                                     the navigators, vertical loops
+    flight | scoring | analysis      JSBSim flights and their truth | errors against truth |
+                                     the Allan deviation and the covariance model
+    inputs | report | live           a run's input resolved and read with its checks | text,
+                                     pages, plots, KML/GPX | FlightGear and the keyboard
+    studies | practicum | montecarlo the manual's study tasks; hand-outs, grades, classes; the
+                                     Monte Carlo's engine, realizations and statistics
+    app                              one use case per command, returning an Outcome
+    api                              the front door for notebooks
+    cli                              the command line: a registry of command modules
 
-``files`` is usable from every layer; ``flight`` and ``scoring`` do not import each other;
-only ``flight/jsbsim_fdm.py`` imports jsbsim.
+``files`` is usable from every layer; modules of one layer do not import each other; only
+``flight/jsbsim_fdm.py`` imports jsbsim.
 
 This module imports nothing heavy: a navigator-only user never loads JSBSim. ``ins_sim.fly``,
 ``ins_sim.navigate`` and ``ins_sim.score`` are those of ``ins_sim.api``, loaded on first use.
@@ -56,7 +61,8 @@ import os
 import tempfile
 from pathlib import Path
 
-__version__ = "0.1.0"
+from ins_sim.version import __version__
+
 __all__ = ["__version__", "fly", "navigate", "score"]
 
 

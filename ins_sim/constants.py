@@ -51,11 +51,14 @@ MG_MPS2 = STANDARD_GRAVITY_MPS2 * 1e-3  # one milli-g
 # The practicum's IMU log (manual section 4.2).
 IMU_RATE_HZ = 100.0
 
-# The baro-aided vertical channel (navigator option --vertical baro2|baro3).
+# The baro-aided vertical channel (the navigator's vertical modes baro2 and baro3).
 BARO_LOOP_TIME_S = 100.0
 """Time constant of the baro-inertial loops' repeated pole: the loops' characteristic polynomial
 is (s + 1/T)^2 or (s + 1/T)^3. 100 s is a chosen design value: slow enough to smooth an
 altimeter's metre-level noise, fast against the free channel's sqrt(a/2g) ~ 570 s."""
+BARO_TIME_LIMITS_S = (1.0, 1e5)
+"""The loops' time constant: no faster than a second (with 100 Hz Euler steps a loop of a
+few sample intervals is unstable) and no slower than a day."""
 
 # The flight model (docs/jsbsim.md).
 JSBSIM_RATE_HZ = 400.0  # JSBSim's step rate for a 100 Hz log, docs/jsbsim.md

@@ -1,4 +1,4 @@
-"""The Allan deviation of sensor logs (ins_sim/sensors/allan.py, ins_sim/montecarlo/allan_fit.py
+"""The Allan deviation of sensor logs (ins_sim/analysis/allan.py, ins_sim/analysis/allan_fit.py
 and the ``allan`` command): the project's overlapping Allan deviation against allantools; the
 fit recovers the angle random walk and the Gauss-Markov bias instability of a log made with
 them within 10 %; the command writes the curve of the log minus the ideal log and the table.
@@ -18,11 +18,11 @@ import pandas as pd
 import pytest
 
 from ins_sim import cli
+from ins_sim.analysis import allan_fit
+from ins_sim.analysis.allan import allan_deviation
 from ins_sim.files import imu_log, runs
 from ins_sim.files.imu_log import ImuLog
 from ins_sim.flight.stationary import write_stationary_run
-from ins_sim.montecarlo import allan_fit
-from ins_sim.sensors.allan import allan_deviation
 from ins_sim.sensors.corrupt import corrupt_run
 from ins_sim.sensors.error_model import SensorErrors, corrupt_log
 

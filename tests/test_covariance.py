@@ -1,4 +1,4 @@
-"""The covariance model of the Monte Carlo (ins_sim/montecarlo/covariance.py) against things
+"""The covariance model of the Monte Carlo (ins_sim/analysis/covariance.py) against things
 computed another way: its Jacobian against finite differences of the navigator's equations
 written out again here, its angle map against finite differences of the angles, and its
 standard deviations against the Schuler closed forms of white noise and turn-on biases at
@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 from synth import EARTH_RATE_RADPS, hat, helmert_g
 
-from ins_sim.flight.stationary import stationary
-from ins_sim.montecarlo.covariance import (
+from ins_sim.analysis.covariance import (
     OUTPUTS,
     angle_jacobian,
     covariance_model,
     navigation_jacobian,
 )
+from ins_sim.flight.stationary import stationary
 from ins_sim.nav.attitude import attitude_angles, attitude_matrix
 from ins_sim.sensors.error_model import SensorErrors
 

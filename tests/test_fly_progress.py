@@ -7,7 +7,7 @@ import math
 import pytest
 from flights import SCENARIOS, flown
 
-from ins_sim import cli
+from ins_sim.cli import progress
 from ins_sim.constants import STANDARD_GRAVITY_MPS2
 from ins_sim.flight import timeline
 from ins_sim.flight.scenario import load_scenario
@@ -37,7 +37,7 @@ def test_the_bar_follows_the_takeoff_and_fills():
     scenario = flight.scenario
     log_s = len(flight.log.t_s) / scenario.imu.rate_hz
     stream = io.StringIO()
-    show, close = cli._progress_bar(stream, scenario, delay_s=0.0)
+    show, close = progress.flight_bar(stream, scenario, delay_s=0.0)
     seen = timeline.Timeline(scenario)
     assert seen.expected_s(scenario.settle_s, 0) == pytest.approx(log_s, rel=0.4)
     starts = [t for _, t in flight.phase_starts]

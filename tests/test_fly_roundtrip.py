@@ -23,9 +23,9 @@ from flights import flown
 
 from ins_sim.constants import EARTH_RATE_RADPS
 from ins_sim.files import imu_log, tables
-from ins_sim.files.runs import StartPoint
 from ins_sim.files.tables import match_times
 from ins_sim.nav.attitude import attitude_matrix
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import (
     gravity_jsbsim_enu_mps2,
     gravity_manual_mps2,
@@ -33,6 +33,7 @@ from ins_sim.nav.earth import (
     radii_m,
 )
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.corrupt import corrupt_run
 from ins_sim.sensors.error_model import errors_from_mapping
 
@@ -52,7 +53,11 @@ def _navigated(gravity, name="takeoff"):
     log = imu_log.read_log(run_dir / "imu.txt")
     truth = tables.read_csv(run_dir / "truth.csv")
     settings = tables.read_json(run_dir / "run.json")
-    result = navigate(log, StartPoint(**settings["start"]), settings["align_s"], gravity=gravity)
+    result = navigate(
+        log,
+        StartPoint(**settings["start"]),
+        NavigatorConfig(align_s=settings["align_s"], gravity=gravity),
+    )
     t_rows, n_rows = match_times(truth, result.frame)
     col = lambda frame, names: frame[names].to_numpy()  # noqa: E731
     north, east, up = position_errors_m(

@@ -28,9 +28,11 @@ import pytest
 from fake_flightgear import FakeFlightGear, ctrls_packet, free_port_pair
 from flights import SCENARIOS, flown
 
+from ins_sim.app.fly import fly
 from ins_sim.cli import main
 from ins_sim.files import tables
 from ins_sim.flight import fly as flying
+from ins_sim.flight.fly import write_flight
 from ins_sim.flight.hand import Controls, HandPilot
 from ins_sim.flight.scenario import load_scenario
 from ins_sim.live.session import fly_live
@@ -213,7 +215,7 @@ def test_flying_from_a_fake_flightgear_cockpit(tmp_path):
     packet = ctrls_packet(aileron=0.05, elevator=-0.15, rudder=0.05, throttle=1.0, brakes=0.0)
     lines = []
     with FakeFlightGear(port, controls=packet) as fg:
-        fly_live(
+        fly(
             load_scenario(BIKF),
             tmp_path / "hand",
             fgfs=f"127.0.0.1:{port}",
@@ -234,13 +236,13 @@ def test_flightgear_quitting_ends_the_run_and_keeps_it(tmp_path):
     with FakeFlightGear(port, controls=ctrls_packet(throttle=1.0), controls_for_s=0.5):
         flight = fly_live(
             load_scenario(BIKF),
-            tmp_path / "quit",
             fgfs=str(port),
             speed=SPEED,
             pilot="fgfs",
             say=lambda line: None,
             controls_lost_s=0.5,
-        ).flight
+        )
+    write_flight(flight, tmp_path / "quit")
     settings = tables.read_json(tmp_path / "quit" / "run.json")
     assert (
         settings["end"]["reason"] == "quit"

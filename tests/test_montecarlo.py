@@ -22,11 +22,13 @@ import pytest
 from synth import helmert_g
 
 from ins_sim import cli
+from ins_sim.app.montecarlo import monte_carlo
 from ins_sim.exceptions import InputError
 from ins_sim.files import imu_log, runs, tables
 from ins_sim.flight.stationary import write_stationary_run
+from ins_sim.inputs import run as run_input
 from ins_sim.montecarlo import engine
-from ins_sim.montecarlo.runner import monte_carlo
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import navigate
 from ins_sim.scoring.nav_errors import errors as nav_errors
 from ins_sim.sensors.error_model import SensorErrors, corrupt_log, errors_from_mapping
@@ -139,7 +141,11 @@ def test_same_bytes_on_one_worker_two_and_a_real_scheduler(tmp_path, client):
         assert (outputs["scheduler"] / name).read_bytes() == reference, name
     # realization 4 is corrupt_log with the seed (7, 4), navigated and scored in this process
     ideal = imu_log.read_log(run / runs.IMU_NAME)
-    nav = navigate(corrupt_log(ideal, errors, (7, 4)), runs.resolve(run).start, ALIGN_S).frame
+    nav = navigate(
+        corrupt_log(ideal, errors, (7, 4)),
+        run_input.resolve(run).start,
+        NavigatorConfig(align_s=ALIGN_S),
+    ).frame
     own = nav_errors(tables.read_csv(run / runs.TRUTH_NAME), nav).iloc[-1]
     table = pd.read_parquet(outputs["one"] / "runs.parquet")
     for name in ("north_m", "east_m", "up_m", "v_north_mps", "psi_arcmin"):

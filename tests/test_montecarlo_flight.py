@@ -13,8 +13,9 @@ import math
 import pytest
 from flights import flown
 
-from ins_sim.montecarlo.covariance import OUTPUTS
-from ins_sim.montecarlo.runner import monte_carlo
+from ins_sim.analysis.covariance import OUTPUTS
+from ins_sim.app.montecarlo import monte_carlo
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.sensors.error_model import errors_from_mapping
 
 N_RUNS = 200
@@ -32,7 +33,7 @@ def test_covariance_model_matches_the_monte_carlo_in_flight(tmp_path):
         seed=11,
         preset="tactical",
         out=tmp_path / "mc",
-        gravity="jsbsim",
+        config=NavigatorConfig(gravity="jsbsim"),
         step_s=10.0,
         workers=2,
     )

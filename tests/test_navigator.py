@@ -10,9 +10,10 @@ from synth import EARTH_RATE_RADPS, helmert_g, stationary
 from units import MM
 
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import gravity_jsbsim_enu_mps2
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 
 A, E2 = 6378137.0, 6.6943799901413e-3
 
@@ -38,7 +39,9 @@ def metres(frame, lat_deg, lon_deg, alt_m):
 )
 def test_an_hour_at_rest_stays_put(lat_deg, psi_deg, theta_deg, gamma_deg):
     log, _ = stationary(lat_deg, 150.0, psi_deg, theta_deg, gamma_deg, 180.0 + 3600.0)
-    nav = navigate(log, StartPoint(lat_deg, 37.6, 150.0), 180.0, gravity="manual")
+    nav = navigate(
+        log, StartPoint(lat_deg, 37.6, 150.0), NavigatorConfig(align_s=180.0, gravity="manual")
+    )
     assert len(nav.frame) == 360000 and nav.frame["t_s"].iloc[0] == pytest.approx(180.0)
     north, east, up = metres(nav.frame, lat_deg, 37.6, 150.0)
     assert np.hypot(north, east).max() < 1 * MM
@@ -55,7 +58,11 @@ def test_schuler_oscillation_from_a_north_accelerometer_bias():
     log, _ = stationary(lat_deg, alt_m, 0.0, 0.0, 0.0, 180.0 + 3600.0)
     f = log.f_mps2.copy()
     f[18000:, 1] += b  # z2 = North for this attitude
-    nav = navigate(ImuLog(log.t_s, log.omega_dps, f), StartPoint(lat_deg, 0.0, alt_m), 180.0)
+    nav = navigate(
+        ImuLog(log.t_s, log.omega_dps, f),
+        StartPoint(lat_deg, 0.0, alt_m),
+        NavigatorConfig(align_s=180.0),
+    )
     north, east, _ = metres(nav.frame, lat_deg, 0.0, alt_m)
     t = nav.frame["t_s"].to_numpy() - 180.0
     r_n = A * (1 - E2)
@@ -113,7 +120,7 @@ def test_kernel_is_the_manuals_algorithm_step_by_step():
         np.vstack([align_log.omega_dps, omega_dps]),
         np.vstack([align_log.f_mps2, f_mps2]),
     )
-    nav = navigate(log, StartPoint(lat_deg, lon_deg, alt_m), 180.0)
+    nav = navigate(log, StartPoint(lat_deg, lon_deg, alt_m), NavigatorConfig(align_s=180.0))
     ref = reference_navigation(
         np.radians(omega_dps),
         f_mps2,
@@ -142,7 +149,9 @@ def test_gravity_models_move_the_channels_they_should():
     the North velocity grows as g_N t (the Schuler loop is still far off after a minute)."""
     log, _ = stationary(45.0, 0.0, 0.0, 0.0, 0.0, 180.0 + 60.0)
     frames = {
-        g: navigate(log, StartPoint(45.0, 0.0, 0.0), 180.0, gravity=g).frame
+        g: navigate(
+            log, StartPoint(45.0, 0.0, 0.0), NavigatorConfig(align_s=180.0, gravity=g)
+        ).frame
         for g in ("manual", "somigliana", "jsbsim")
     }
     up = {g: f["alt_m"].iloc[-1] for g, f in frames.items()}

@@ -29,8 +29,9 @@ from synth import EARTH_RATE_RADPS, hat, helmert_g, stationary, turns
 from units import MM
 
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.nav.vertical import loop_error_m
 
 A, E2 = 6378137.0, 6.6943799901413e-3
@@ -60,11 +61,8 @@ def from_truth(log, truth, method, lookahead=False):
     return navigate(
         log,
         StartPoint(LAT_DEG, LON_DEG, ALT_M),
-        START_S,
-        method=method,
-        init="truth",
+        NavigatorConfig(align_s=START_S, method=method, init="truth", lookahead=lookahead),
         truth=truth,
-        lookahead=lookahead,
     ).frame
 
 
@@ -120,7 +118,9 @@ def test_classical_sculling_drifts_the_manual_method_and_not_the_precise_one():
 )
 def test_an_hour_at_rest_stays_put(lat_deg, psi_deg, theta_deg, gamma_deg):
     log, _ = stationary(lat_deg, 150.0, psi_deg, theta_deg, gamma_deg, 180.0 + 3600.0)
-    frame = navigate(log, StartPoint(lat_deg, 37.6, 150.0), 180.0, method="precise").frame
+    frame = navigate(
+        log, StartPoint(lat_deg, 37.6, 150.0), NavigatorConfig(align_s=180.0, method="precise")
+    ).frame
     lat = math.radians(lat_deg)
     w = math.sqrt(1 - E2 * math.sin(lat) ** 2)
     north = np.radians(frame["lat_deg"] - lat_deg) * (A * (1 - E2) / w**3 + 150.0)
@@ -143,9 +143,7 @@ def test_vertical_channel_under_a_bias_follows_the_closed_forms(vertical):
     frame = navigate(
         ImuLog(log.t_s, log.omega_dps, f),
         StartPoint(LAT_DEG, LON_DEG, ALT_M),
-        180.0,
-        method="precise",
-        vertical=vertical,
+        NavigatorConfig(align_s=180.0, method="precise", vertical=vertical),
         altimeter_m=np.full(len(log), ALT_M),
     ).frame
     t = frame["t_s"].to_numpy() - 180.0
@@ -211,7 +209,9 @@ def test_kernel_is_the_documented_step():
         np.vstack([align_log.omega_dps, omega_dps]),
         np.vstack([align_log.f_mps2, f_mps2]),
     )
-    nav = navigate(log, StartPoint(LAT_DEG, LON_DEG, ALT_M), 180.0, method="precise")
+    nav = navigate(
+        log, StartPoint(LAT_DEG, LON_DEG, ALT_M), NavigatorConfig(align_s=180.0, method="precise")
+    )
     before = (np.radians(align_log.omega_dps[-1]), align_log.f_mps2[-1], 0.01)
     ref = reference_precise(
         np.radians(omega_dps),

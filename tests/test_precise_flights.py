@@ -15,10 +15,11 @@ from flights import flown
 
 from ins_sim import cli
 from ins_sim.files import imu_log, tables
-from ins_sim.files.runs import StartPoint
 from ins_sim.files.tables import NAV_COLUMNS, match_times
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import position_errors_m
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.report import page
 from ins_sim.scoring import compare
 
@@ -42,10 +43,7 @@ def errors_from_truth(run_dir, method):
     nav = navigate(
         log,
         StartPoint(**settings["start"]),
-        settings["align_s"],
-        method=method,
-        gravity="jsbsim",
-        init="truth",
+        NavigatorConfig(align_s=settings["align_s"], method=method, gravity="jsbsim", init="truth"),
         truth=truth,
         increments=settings["imu"]["increments"],
     )
@@ -113,7 +111,8 @@ def test_init_truth_first_row_is_the_truth_row(tmp_path, capsys):
     assert "start from the truth (alignment skipped)" in " ".join(
         line.strip() for line in notes[:3]
     )
-    result = compare.Result(out / "nav.csv", None, None, None, {}, {**navigation, "name": None})
+    config = NavigatorConfig.from_settings(navigation, out / "summary.json")
+    result = compare.Result(out / "nav.csv", None, None, None, {}, navigation, config)
     assert compare.labels_of([result]) == ["precise, gravity manual, from truth"]
 
 

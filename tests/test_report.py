@@ -14,8 +14,10 @@ from circle import circle_truth
 from matplotlib.colors import to_hex
 
 from ins_sim import cli
+from ins_sim.exceptions import naming_parameters
 from ins_sim.files import runs, tables
 from ins_sim.nav.vertical import free_error_m
+from ins_sim.parameters import flag
 from ins_sim.report import captions, panels, plots, text
 from ins_sim.report import page as report_page
 from ins_sim.scoring import nav_errors
@@ -258,7 +260,10 @@ def test_a_diverging_free_channel_is_explained():
     assert float(quoted.group(1)) == pytest.approx(b_mps2, rel=2e-3)  # 3 digits quoted
     assert float(quoted.group(2)) == pytest.approx(20.0, rel=2e-3)
     said = note.replace("\n", " ")
-    assert "Somigliana" in said and "--gravity jsbsim" in said and "--vertical baro2" in said
+    assert "Somigliana" in said and "gravity jsbsim" in said and "vertical baro2" in said
+    with naming_parameters(flag):  # as the command line names its parameters: by its flags
+        said = captions.vertical_note(err, settings, NAVIGATION).replace("\n", " ")
+    assert "Cure: --vertical baro2 or baro3 (an altimeter) or --gravity jsbsim." in said
     assert captions.vertical_note(err, settings, dict(NAVIGATION, vertical="baro3")) is None
 
     drawn = panels.overview_figure(truth_rows, nav_rows, err, "t", ["n"], vertical_note=note)

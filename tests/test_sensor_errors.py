@@ -12,19 +12,20 @@ import numpy as np
 import pytest
 
 from ins_sim import cli
-from ins_sim.constants import DEG_RAD, HOUR_S, PPM, SQRT_HOUR_S, STANDARD_GRAVITY_MPS2
-from ins_sim.exceptions import InputError
-from ins_sim.files import imu_log, runs, tables
-from ins_sim.files.imu_log import ImuLog, format_log
-from ins_sim.files.runs import StartPoint
-from ins_sim.flight import stationary
-from ins_sim.nav.navigator import navigate
-from ins_sim.sensors.allan import (
+from ins_sim.analysis.allan import (
     allan_deviation,
     markov_deviation,
     walk_deviation,
     white_deviation,
 )
+from ins_sim.constants import DEG_RAD, HOUR_S, PPM, SQRT_HOUR_S, STANDARD_GRAVITY_MPS2
+from ins_sim.exceptions import InputError
+from ins_sim.files import imu_log, runs, tables
+from ins_sim.files.imu_log import ImuLog, format_log
+from ins_sim.flight import stationary
+from ins_sim.nav.config import NavigatorConfig
+from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.error_model import (
     SensorErrors,
     corrupt_log,
@@ -233,7 +234,7 @@ def test_presets_round_trip_and_navigate(name):
     arw = np.asarray(errors.gyro_arw_dprh)
     measured = (out.omega_dps - out.omega_dps.mean(axis=0)).std(axis=0)
     assert np.allclose(measured, arw / SQRT_HOUR_S * math.sqrt(RATE_HZ), rtol=0.05, atol=1e-6)
-    result = navigate(out, StartPoint(LAT_DEG, LON_DEG, ALT_M), 180.0)
+    result = navigate(out, StartPoint(LAT_DEG, LON_DEG, ALT_M), NavigatorConfig(align_s=180.0))
     assert len(result.frame) == 6000
 
 

@@ -18,9 +18,10 @@ from ins_sim import cli
 from ins_sim.constants import BARO_LOOP_TIME_S, STANDARD_GRAVITY_MPS2
 from ins_sim.exceptions import InputError
 from ins_sim.files import imu_log, runs, tables
-from ins_sim.files.runs import StartPoint
 from ins_sim.flight import stationary
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.nav.vertical import VERTICAL_RATE2_RADPS2, free_error_m, loop_error_m, loop_gains
 from ins_sim.sensors.altimeter import Altimeter, altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
@@ -42,7 +43,9 @@ def level_run(duration_s, accel_bias_mps2=0.0):
 
 def height_error(log, truth, vertical, **altimeter):
     heights = altimeter_m(truth, log.t_s, Altimeter(**altimeter))
-    nav = navigate(log, START, ALIGN_S, vertical=vertical, altimeter_m=heights)
+    nav = navigate(
+        log, START, NavigatorConfig(align_s=ALIGN_S, vertical=vertical), altimeter_m=heights
+    )
     return nav.frame["t_s"].to_numpy() - ALIGN_S, nav.frame["alt_m"].to_numpy() - ALT_M
 
 
@@ -112,7 +115,12 @@ def test_altimeter_noise_is_filtered_as_the_loop_predicts(mode):
     variances = []
     for seed in range(4):
         heights = altimeter_m(truth, log.t_s, Altimeter(noise_m=noise_m, seed=seed))
-        nav = navigate(log, START, ALIGN_S, vertical=mode, altimeter_m=heights, baro_time_s=time_s)
+        nav = navigate(
+            log,
+            START,
+            NavigatorConfig(align_s=ALIGN_S, vertical=mode, altimeter=Altimeter(time_s=time_s)),
+            altimeter_m=heights,
+        )
         err = nav.frame["alt_m"].to_numpy()[20000:] - ALT_M
         variances.append(np.mean(err**2))
     expected = noise_m**2 * noise_gain(mode, time_s, 0.01)
@@ -122,12 +130,11 @@ def test_altimeter_noise_is_filtered_as_the_loop_predicts(mode):
 
 def test_free_ignores_the_altimeter():
     log, truth = level_run(100.0, MG_MPS2)
-    plain = navigate(log, START, ALIGN_S)
+    plain = navigate(log, START, NavigatorConfig(align_s=ALIGN_S))
     given = navigate(
         log,
         START,
-        ALIGN_S,
-        vertical="free",
+        NavigatorConfig(align_s=ALIGN_S, vertical="free"),
         altimeter_m=altimeter_m(truth, log.t_s, Altimeter(bias_m=50.0)),
     )
     assert plain.frame.equals(given.frame)
@@ -136,12 +143,12 @@ def test_free_ignores_the_altimeter():
 def test_bad_vertical_input():
     log, truth = level_run(10.0)
     with pytest.raises(InputError, match="unknown vertical mode 'baro4'"):
-        navigate(log, START, ALIGN_S, vertical="baro4")
+        navigate(log, START, NavigatorConfig(align_s=ALIGN_S, vertical="baro4"))
     with pytest.raises(InputError, match="needs altimeter heights"):
-        navigate(log, START, ALIGN_S, vertical="baro3")
+        navigate(log, START, NavigatorConfig(align_s=ALIGN_S, vertical="baro3"))
     with pytest.raises(InputError, match="no truth row at t = 5.0000 s"):
         altimeter_m(truth[truth["t_s"] != 5.0], log.t_s, where="truth.csv")
-    with pytest.raises(InputError, match="noise -1.0 m"):
+    with pytest.raises(InputError, match=r"altimeter.noise_m: -1 m is outside \[0, 10000\] m"):
         altimeter_m(truth, log.t_s, Altimeter(noise_m=-1.0))
 
 

@@ -140,7 +140,9 @@ def test_fly_from_an_empty_folder_with_a_read_only_package(installed):
             "no numba cache in the user's folder"
         )
         assert not list(package.rglob("*.nbi"))
-        assert ins_sim("--version").split() == ["ins_sim", __import__("ins_sim").__version__]
+        assert ins_sim("--version").split() == ["ins-sim", __import__("ins_sim").__version__]
+        assert ins_sim("--help").startswith("usage: ins-sim ")  # the installed program's name
+        assert "  ins-sim navigate runs/takeoff" in ins_sim("navigate", "--help")
     finally:
         for path in [package, *package.rglob("*")]:
             if path.is_dir():

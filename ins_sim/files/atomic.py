@@ -19,7 +19,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, named
 
 TEMP_SUFFIX = ".ins_sim-tmp"
 TEMP_NAME = re.compile(r"\..+\.(\d+)\.[^.]+" + re.escape(TEMP_SUFFIX) + r"\Z")
@@ -178,7 +178,9 @@ def directory(path, replaceable=lambda existing: True):
     path = Path(path)
     if path.exists() and not (path.is_dir() and replaceable(path)):
         raise InputError(
-            path, "exists and is not a folder this command may replace; remove it or give --out"
+            path,
+            "exists and is not a folder this command may replace; remove it or give "
+            f"{named('out')}",
         )
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(

@@ -1,20 +1,20 @@
 """Run directories (docs/formats.md): a flight's ``imu.txt``, ``truth.csv`` and ``run.json``,
-the names of the result files beside them, which folders a new run may replace, how
-``navigate`` finds its input (flags over run.json), and writing a run whole."""
+the names of the result files beside them, which folders a new run may replace, reading
+run.json's keys, and writing a run whole. How ``navigate`` finds its input (flags over
+run.json) is inputs.run."""
 
 import hashlib
 import json
 import platform
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ins_sim import __version__
 from ins_sim.constants import IMU_RATE_HZ
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import atomic, checks, imu_log, tables
 from ins_sim.files.bounded import open_error
+from ins_sim.version import __version__
 
 RUNS_DIR = Path("runs")
 IMU_NAME = "imu.txt"
@@ -33,33 +33,8 @@ manifest lists the others with their digests and is put in place first: a set is
 its files match it."""
 DIGEST_CHARS = 16
 """Hex digits of SHA-256 kept in a flight's identity and a manifest (64 bits)."""
-DEFAULT_ALIGN_S = 180.0
-"""The manual's alignment: three minutes or more (section 4.1)."""
-ALIGN_LIMITS_S = (1.0, 8.64e6)
-"""An alignment interval holds at least a second of samples (the stationarity check judges
-one-second windows) and at most 100 days."""
-START_LIMITS = {
-    "lat_deg": ("deg", -89.9, 89.9, " (the geographic frame fails at the poles)"),
-    "lon_deg": ("deg", -180.0, 360.0, ""),
-    "alt_m": (
-        "m",
-        -1000.0,
-        100_000.0,
-        " above the ellipsoid (below the Dead Sea to the edge of space)",
-    ),
-}
-"""Unit and range of each coordinate of a start point, with the reason of the range."""
 TRUTH_DECIMALS = {"heading_deg": 8, "vc_mps": 4, "h_agl_m": 4}
 """Digits after the point of truth.csv's extra columns of a flight."""
-
-
-@dataclass(frozen=True)
-class StartPoint:
-    """Start of navigation: geodetic latitude and longitude (deg), ellipsoidal height (m)."""
-
-    lat_deg: float
-    lon_deg: float
-    alt_m: float
 
 
 def corrupted_name(name):
@@ -71,7 +46,7 @@ def result_paths(out_dir, name=None):
     """{kind: path} of the files of one navigation result (RESULT_FILES); a result ``name``
     (checks.check_name) gives nav-NAME.csv, errors-NAME.csv and so on."""
     if name is not None:
-        checks.check_name(name, "--name", "result name")
+        checks.check_name(name, Parameter("name"), "result name")
     paths = {}
     for kind, file_name in RESULT_FILES.items():
         stem, ext = file_name.split(".")
@@ -167,7 +142,7 @@ def check_run_target(path):
         raise InputError(
             path,
             f"exists and is not a run directory (no {IMU_NAME} or {SETTINGS_NAME}); "
-            "remove it or write elsewhere with --out",
+            f"remove it or write elsewhere with {named('out')}",
         )
 
 
@@ -211,131 +186,17 @@ def rate_hz_of(settings, settings_path):
     return rate_hz
 
 
+def increments_in(settings):
+    """run.json's imu.increments as written (nav.precise.INCREMENTS names them); "integrating"
+    (a real IMU's) where it does not say."""
+    imu = (settings or {}).get("imu")
+    return imu.get("increments", "integrating") if isinstance(imu, dict) else "integrating"
+
+
 def read_settings(run_dir):
     """run.json of a run directory, {} when there is none."""
     path = Path(run_dir) / SETTINGS_NAME
     return tables.read_json(path) if path.exists() else {}
-
-
-@dataclass(frozen=True)
-class NavigateInput:
-    """What ``navigate`` works on: the log, its settings, its flight's identity (flight_id)
-    and where the results go."""
-
-    imu_path: Path
-    truth_path: Path | None
-    settings: dict
-    out_dir: Path
-    start: StartPoint
-    align_s: float
-    rate_hz: float
-    flight_id: str | None = None
-
-
-def _start(given, settings, settings_path, imu_path):
-    """The start point from the flags ``given`` over run.json, each value checked."""
-    start = {}
-    for key, value in given.items():
-        unit, low, high, why = START_LIMITS[key]
-        flag = f"--{key.replace('_', '-')}"
-        if value is not None:
-            start[key] = checks.number(value, flag, None, unit, low, high, why)
-        elif "start" in settings:
-            start[key] = setting(
-                settings, settings_path, "start", key, unit=unit, low=low, high=high, why=why
-            )
-        else:
-            where = f"{settings_path} has no start" if settings else "no run.json beside the log"
-            raise InputError(imu_path, f"{where}: give the start point with {flag}")
-    return StartPoint(**start)
-
-
-def _check_log_of_run(imu_path, run_dir, own_id):
-    """InputError unless a log given by --imu is inside the run or of the same flight
-    (``own_id``, the run's flight_id)."""
-    if imu_path.resolve().parent == run_dir.resolve():
-        return
-    other = flight_id(imu_path.parent) if (imu_path.parent / SETTINGS_NAME).is_file() else None
-    if other is None or other != own_id:
-        raise InputError(
-            imu_path,
-            "is not a log of this run's flight (it lies outside the run, and no run.json of the "
-            "same flight lies beside it); give a log of the run, e.g. --imu imu-NAME.txt",
-        )
-
-
-def _check_out_dir(out_dir, own_id):
-    """InputError if ``out_dir`` holds a run or results of another flight than ``own_id``."""
-    if not out_dir.is_dir():
-        return
-    ids = set()
-    if (out_dir / SETTINGS_NAME).is_file() or (out_dir / TRUTH_NAME).is_file():
-        ids.add(flight_id(out_dir))
-    for manifest in out_dir.glob("result*.json"):
-        found = tables.read_json(manifest).get("flight_id")
-        if isinstance(found, str):
-            ids.add(found)
-    ids.discard(None)
-    if ids and ids != {own_id}:
-        raise InputError(
-            out_dir,
-            "belongs to another flight (its run or results are of another flight than the log "
-            "navigated); write the results elsewhere with --out",
-        )
-
-
-def resolve(
-    path=None, imu_name=None, lat_deg=None, lon_deg=None, alt_m=None, align_s=None, out=None
-):
-    """Find the log, truth and settings for ``navigate``; flags override run.json.
-
-    Every value is checked (START_LIMITS, ALIGN_LIMITS_S), an InputError naming its flag or
-    its key of run.json; a log given with --imu must be of the run's flight, and --out may
-    not name a folder of another flight.
-    """
-    path = latest_run() if path is None else Path(path)
-    if path.is_dir():
-        run_dir = path
-        imu_path = run_dir / (imu_name or IMU_NAME)
-        settings_path = run_dir / SETTINGS_NAME
-        settings = read_settings(run_dir)
-        truth_path = run_dir / TRUTH_NAME
-    elif path.is_file():
-        run_dir = path.parent
-        imu_path = path
-        settings_path = path
-        settings = {}
-        truth_path = None
-    else:
-        raise InputError(path, "no such run directory or IMU log")
-    if not imu_path.is_file():
-        raise InputError(imu_path, "no such IMU log")
-    own_id = flight_id(run_dir, settings) if path.is_dir() else file_digest(imu_path)
-    if path.is_dir() and imu_name is not None:
-        _check_log_of_run(imu_path, run_dir, own_id)
-    start = _start(
-        {"lat_deg": lat_deg, "lon_deg": lon_deg, "alt_m": alt_m}, settings, settings_path, imu_path
-    )
-    low, high = ALIGN_LIMITS_S
-    if align_s is not None:
-        align_s = checks.number(align_s, "--align-s", None, "s", low, high)
-    elif "align_s" in settings:
-        align_s = setting(settings, settings_path, "align_s", unit="s", low=low, high=high)
-    else:
-        align_s = DEFAULT_ALIGN_S
-    out_dir = Path(out) if out is not None else run_dir
-    if out_dir.resolve() != run_dir.resolve():
-        _check_out_dir(out_dir, own_id)
-    return NavigateInput(
-        imu_path=imu_path,
-        truth_path=truth_path if truth_path is not None and truth_path.is_file() else None,
-        settings=settings,
-        out_dir=out_dir,
-        start=start,
-        align_s=float(align_s),
-        rate_hz=rate_hz_of(settings, settings_path),
-        flight_id=own_id,
-    )
 
 
 def versions(**more):
@@ -413,7 +274,7 @@ def write_run(out_dir, log, truth, settings, extra_logs=(), force=False):
             raise InputError(
                 out_dir,
                 f"holds results made from its flight ({shown}); fly into another folder with "
-                "--out, or replace the run and its results with --force",
+                f"{named('out')}, or replace the run and its results with {named('force')}",
             )
     with atomic.directory(out_dir, replaceable=is_run_dir) as tmp:
         atomic.write_files({tmp / name: data for name, data in files.items()})

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ins_sim.constants import IMU_RATE_HZ
+from ins_sim.exceptions import Parameter
 from ins_sim.files import checks, packaged
 from ins_sim.files.yaml_keys import load_mapping
 from ins_sim.flight.aircraft import Aircraft, load_aircraft
@@ -227,7 +228,7 @@ def load_scenario(path, seed=None):
     ``seed`` overrides the file's random seed."""
     path = packaged.find("scenarios", path)
     if seed is not None:
-        seed = checks.check_seed(seed, "--seed")
+        seed = checks.check_seed(seed, Parameter("seed"))
     s = load_mapping(path)
     name = checks.check_name(
         s.text("name"), path, "key name: scenario name (it names the run directory runs/NAME)"

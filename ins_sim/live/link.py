@@ -13,9 +13,11 @@ import shlex
 import socket
 from dataclasses import dataclass
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter
 from ins_sim.live import native
 
+FGFS = Parameter("fgfs")
+"""The parameter an address of FlightGear comes from, for messages."""
 LOCALHOST = "127.0.0.1"
 FGFS_INPUT_HZ = 60
 """How often FlightGear reads its FDM socket (``--native-fdm=socket,in,HZ,...``); it takes
@@ -42,7 +44,7 @@ class Address:
         return f"{self.host}:{self.port}"
 
 
-def parse_address(text, where="--fgfs"):
+def parse_address(text, where=FGFS):
     """The Address of ``[HOST:]PORT`` (InputError naming ``where`` if it is not one)."""
     host, sep, port_text = str(text).rpartition(":")
     if not sep:
@@ -99,7 +101,7 @@ class FdmSender:
 class ControlsReceiver:
     """Listens for FlightGear's FGNetCtrls packets on the address's controls port."""
 
-    def __init__(self, address, where="--fgfs"):
+    def __init__(self, address, where=FGFS):
         self.address = address
         self.latest = None
         self._socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)

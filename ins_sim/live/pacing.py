@@ -12,8 +12,10 @@ speed of 0.3 or more (docs/flightgear.md).
 import math
 import time
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter
 
+SPEED = Parameter("speed")
+"""The parameter a pace comes from, for messages."""
 MAX_PACKETS_HZ = 60.0
 MIN_PACKETS_HZ = 30.0
 MIN_SPEED = 0.3
@@ -21,7 +23,7 @@ MIN_SPEED = 0.3
 MAX_SPEED = 1000.0
 
 
-def check_speed(speed, where="--speed"):
+def check_speed(speed, where=SPEED):
     """``speed`` as a float if it is a number from MIN_SPEED to MAX_SPEED; else InputError."""
     if isinstance(speed, bool) or not isinstance(speed, (int, float)) or speed != speed:
         raise InputError(where, f"expected a number, found {speed!r}")

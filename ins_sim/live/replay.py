@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, named
 from ins_sim.files import runs, tables
 from ins_sim.flight.aircraft import load_aircraft
 from ins_sim.flight.scenario import Start
@@ -54,7 +54,9 @@ def _table_path(run_dir, nav):
     else:
         path = runs.result_paths(run_dir, nav or None)["nav"]
     if not path.is_file():
-        hint = "" if nav is None else "; navigate the run first (navigate RUN [--name NAME])"
+        hint = (
+            "" if nav is None else f"; navigate the run first (navigate RUN [{named('name')} NAME])"
+        )
         raise InputError(path, f"no such file{hint}")
     return path
 

@@ -14,10 +14,8 @@ run.json records ``pilot`` and ``end``.
 
 import signal
 import sys
-from dataclasses import dataclass
 
-from ins_sim.exceptions import InputError
-from ins_sim.files import runs
+from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.flight import fly as flying
 from ins_sim.flight.hand import HandPilot
 from ins_sim.live import cockpit, keyboard, link, pacing, packets
@@ -94,73 +92,64 @@ class LiveFlight:
             self._next_countdown_s += COUNTDOWN_EVERY_S
 
 
-@dataclass(frozen=True)
-class LiveRun:
-    """A live flight (flight.fly.Flight) and whether its run directory was written (False
-    when ``out`` was None or already held this very flight)."""
-
-    flight: flying.Flight
-    written: bool
-
-
 def check_live(pilot, fgfs, speed):
-    """InputError unless the pilot, FlightGear address and speed make a live flight."""
+    """InputError unless the pilot, FlightGear address and speed make a live flight; returns
+    the speed, checked."""
     if pilot not in PILOTS:
-        raise InputError("--pilot", f"{pilot!r}: expected one of {', '.join(PILOTS)}")
+        raise InputError(Parameter("pilot"), f"{pilot!r}: expected one of {', '.join(PILOTS)}")
     if pilot == "fgfs" and fgfs is None:
-        raise InputError("--pilot", "fgfs flies from FlightGear's cockpit: give --fgfs [HOST:]PORT")
+        raise InputError(
+            Parameter("pilot"),
+            f"fgfs flies from FlightGear's cockpit: give {named('fgfs')} [HOST:]PORT",
+        )
     if pilot == "scripted" and fgfs is None:
         raise InputError(
-            "--speed", "a scripted flight is paced only to show it: give --fgfs [HOST:]PORT"
+            Parameter("speed"),
+            f"a scripted flight is paced only to show it: give {named('fgfs')} [HOST:]PORT",
+        )
+    if pilot == "keyboard" and not (sys.stdin.isatty() and sys.stdout.isatty()):
+        raise InputError(
+            Parameter("pilot"), "keyboard draws its panel on a terminal; run it in one"
         )
     return pacing.check_speed(speed)
 
 
 def fly_live(
     scenario,
-    out=None,
     *,
+    duration_s=None,
     fgfs=None,
     speed=1.0,
     pilot="scripted",
-    duration_s=None,
     say=print,
     controls_lost_s=cockpit.CONTROLS_LOST_S,
-    force=False,
 ):
-    """Fly a scenario in real time, shown in FlightGear and/or flown by a person.
+    """Fly a scenario in real time, shown in FlightGear and/or flown by a person: the live
+    session's pilot and stream around flight.fly (app.fly checks, flies and writes).
 
     Parameters
     ----------
     scenario : flight.scenario.Scenario
         Aircraft, start, settling and alignment (the phases are the scripted pilot's).
-    out : str, Path or None
-        Run directory to write; None writes nothing.
+    duration_s : float or None
+        End this many seconds after the alignment.
     fgfs : str or None
         ``[HOST:]PORT`` where FlightGear reads its FDM packets (None: no FlightGear).
     speed : float
         Times real time (pacing.MIN_SPEED to pacing.MAX_SPEED).
     pilot : str
         "scripted" (needs fgfs), "fgfs" (FlightGear's cockpit, needs fgfs) or "keyboard".
-    duration_s : float or None
-        End this many seconds after the alignment.
     say : callable
         Prints a line for the person (the fgfs command line, the alignment's countdown).
     controls_lost_s : float
         FlightGear silent this long (wall time) has quit: a pilot=fgfs run ends.
-    force : bool
-        Replace a run directory holding results of another flight (flight.fly.write_flight).
 
     Returns
     -------
-    LiveRun
+    flight.fly.Flight
     """
     speed = check_live(pilot, fgfs, speed)
-    if pilot == "keyboard" and not (sys.stdin.isatty() and sys.stdout.isatty()):
-        raise InputError("--pilot", "keyboard draws its panel on a terminal; run it in one")
     address = None if fgfs is None else link.parse_address(fgfs)
-    if out is not None:
-        runs.check_run_target(out)
     receiver = link.ControlsReceiver(address) if pilot == "fgfs" else None
     sender = None if address is None else link.FdmSender(address)
     try:
@@ -175,25 +164,20 @@ def fly_live(
             say(f"start FlightGear with:\n  {link.shown_command(command)}\n{link.NO_GPU_HINT}")
         if pilot == "keyboard":
             title = f"{scenario.name} ({scenario.aircraft.name}), flown from the keyboard"
-            flight = keyboard.with_panel(
+            return keyboard.with_panel(
                 title,
                 scenario.settle_s + scenario.align_s,
                 lambda panel: _fly(
                     scenario, duration_s, LiveFlight(scenario, speed, sender, panel, say)
                 ),
             )
-        else:
-            person = (
-                None if receiver is None else cockpit.FlightGearCockpit(receiver, controls_lost_s)
-            )
-            flight = _fly(scenario, duration_s, LiveFlight(scenario, speed, sender, person, say))
+        person = None if receiver is None else cockpit.FlightGearCockpit(receiver, controls_lost_s)
+        return _fly(scenario, duration_s, LiveFlight(scenario, speed, sender, person, say))
     finally:
         if sender is not None:
             sender.close()
         if receiver is not None:
             receiver.close()
-    written = out is not None and flying.write_flight(flight, out, force=force)
-    return LiveRun(flight, written)
 
 
 def _fly(scenario, duration_s, live):

@@ -1,8 +1,8 @@
 """The Monte Carlo's engine: Dask distributed. An embedded LocalCluster of worker processes
 on 127.0.0.1 by default (no dashboard unless asked), or a running cluster by its scheduler's
-address; the shared flight goes to the cluster once (``scatter``), one task per realization,
-results taken as they complete and kept on disk in batches so that an interrupted run
-resumes (``--resume``).
+address; the shared campaign (realization.Campaign) goes to the cluster once (``scatter``),
+one task per realization, results taken as they complete and kept on disk in batches so that
+an interrupted run resumes (``resume``).
 
 Batches: realizations [b B, (b + 1) B) form batch b (B = BATCH_RUNS); when all of a batch
 are in, ``batch-BBBBBB.npz`` (arrays ``runs``, ``series``, ``drawn``) is written atomically
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import atomic, tables
 from ins_sim.montecarlo.realization import realize, reference_errors
 
@@ -40,9 +40,13 @@ def check_cluster(workers, scheduler):
     if scheduler is not None:
         found = SCHEDULER.fullmatch(scheduler)
         if not found or not 0 < int(found[2]) < 65536:
-            raise InputError("--scheduler", f"expected tcp://HOST:PORT, found {scheduler!r}")
+            raise InputError(
+                Parameter("scheduler"), f"expected tcp://HOST:PORT, found {scheduler!r}"
+            )
     elif isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise InputError("--workers", f"expected a positive number of workers, found {workers!r}")
+        raise InputError(
+            Parameter("workers"), f"expected a positive number of workers, found {workers!r}"
+        )
 
 
 @contextlib.contextmanager
@@ -59,7 +63,7 @@ def client_of(workers=None, scheduler=None, dashboard_port=None):
             client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError) as exc:
             raise InputError(
-                "--scheduler", f"no Dask scheduler answers at {scheduler} ({exc})"
+                Parameter("scheduler"), f"no Dask scheduler answers at {scheduler} ({exc})"
             ) from None
         try:
             yield client
@@ -146,7 +150,7 @@ class Batches:
                 raise InputError(
                     self.folder,
                     "holds batches of a Monte Carlo with other settings (log, truth, errors, "
-                    "seed, navigation or grid); run without --resume to start over",
+                    f"seed, navigation or grid); run without {named('resume')} to start over",
                 )
             return
         shutil.rmtree(self.folder, ignore_errors=True)
@@ -180,7 +184,7 @@ class Batches:
         shutil.rmtree(self.folder, ignore_errors=True)
 
 
-def run_realizations(client, flight, errors, seed, n_runs, batches, series, drawn, progress):
+def run_realizations(client, campaign, errors, seed, n_runs, batches, series, drawn, progress):
     """Fill series (n_runs, G, E) and drawn (n_runs, D) with every realization: those of the
     batches already on disk, and the rest computed on the cluster, each batch written as it
     completes. ``progress(done, total)`` after each realization. Returns (number taken from
@@ -196,7 +200,7 @@ def run_realizations(client, flight, errors, seed, n_runs, batches, series, draw
     done_before = n_runs - len(todo)
     if progress is not None:
         progress(done_before, n_runs)
-    shared = client.scatter(flight, hash=False)
+    shared = client.scatter(campaign, hash=False)
     tag = uuid.uuid4().hex[:8]
     futures = {
         client.submit(

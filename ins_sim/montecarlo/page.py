@@ -4,7 +4,7 @@ self-contained ``montecarlo.html`` with the table at the end and the settings.""
 
 import html
 
-from ins_sim.montecarlo.covariance import OUTPUTS
+from ins_sim.analysis.covariance import OUTPUTS
 from ins_sim.montecarlo.realization import ERRORS
 from ins_sim.montecarlo.statistics import end_rows
 from ins_sim.report import page, plots, settings_tables

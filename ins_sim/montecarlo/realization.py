@@ -15,8 +15,9 @@ import numpy as np
 import pandas as pd
 
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import alignment_samples, navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.scoring.nav_errors import ERROR_COLUMNS, row_errors
 from ins_sim.sensors.error_model import STREAMS, corrupt_log, drawn_terms, seed_sequence
 
@@ -39,26 +40,22 @@ ALTIMETER_CHILD = len(STREAMS)
 
 
 @dataclass(frozen=True)
-class Flight:
-    """What every realization shares, sent to the workers once.
+class Campaign:
+    """What every realization of a Monte Carlo shares, sent to the workers once.
 
-    log: the ideal ImuLog; start, align_s, rate_hz: the navigator's start point (deg, deg, m),
-    alignment (s) and log rate (Hz); gravity, vertical: navigator options; altimeter_m: for
-    the baro modes, the altimeter's heights without noise at every log sample (truth plus
-    bias, m), else None; baro_noise_m: the altimeter's white noise, sigma per sample (m);
-    baro_time_s: the loops' time constant (s); grid: rows of the navigation (0 = the first
-    sample after the alignment) kept for the statistics; truth_rows: truth at those rows.
+    log: the ideal ImuLog; start, rate_hz: the navigator's start point (deg, deg, m) and the
+    log's rate (Hz); config: the navigator's settings (nav.config.NavigatorConfig, its align_s
+    set; the white noise of its altimeter is drawn per realization); altimeter_m: for the baro
+    modes, the altimeter's heights without noise at every log sample (truth plus bias, m),
+    else None; grid: rows of the navigation (0 = the first sample after the alignment) kept
+    for the statistics; truth_rows: truth at those rows.
     """
 
     log: ImuLog
     start: StartPoint
-    align_s: float
     rate_hz: float
-    gravity: str
-    vertical: str
+    config: NavigatorConfig
     altimeter_m: np.ndarray | None
-    baro_noise_m: float
-    baro_time_s: float
     grid: np.ndarray
     truth_rows: pd.DataFrame
     where: str = "IMU log"
@@ -66,52 +63,50 @@ class Flight:
     @property
     def t0_s(self):
         """Time of the first navigation sample, s."""
-        return float(self.log.t_s[alignment_samples(self.align_s, self.rate_hz)])
+        return float(self.log.t_s[alignment_samples(self.config.align_s, self.rate_hz)])
 
 
-def altimeter_heights(flight, seed):
-    """The altimeter of realization ``seed`` ((S, k)): flight.altimeter_m plus its white
+def altimeter_heights(campaign, seed):
+    """The altimeter of realization ``seed`` ((S, k)): campaign.altimeter_m plus its white
     noise, or None for the free channel."""
-    if flight.altimeter_m is None:
+    if campaign.altimeter_m is None:
         return None
-    if flight.baro_noise_m == 0.0:
-        return flight.altimeter_m
-    sequence = seed_sequence(seed, flight.where)
+    noise_m = campaign.config.altimeter.noise_m
+    if noise_m == 0.0:
+        return campaign.altimeter_m
+    sequence = seed_sequence(seed, campaign.where)
     child = np.random.SeedSequence(sequence.entropy, spawn_key=(ALTIMETER_CHILD,))
     rng = np.random.Generator(np.random.PCG64(child))
-    return flight.altimeter_m + flight.baro_noise_m * rng.standard_normal(len(flight.altimeter_m))
+    return campaign.altimeter_m + noise_m * rng.standard_normal(len(campaign.altimeter_m))
 
 
-def navigate_errors(flight, log, altimeter_m=None):
+def navigate_errors(campaign, log, altimeter_m=None):
     """Errors (len(grid), len(ERRORS)) of the navigation of ``log`` at the grid rows."""
     nav = navigate(
         log,
-        flight.start,
-        flight.align_s,
-        gravity=flight.gravity,
-        rate_hz=flight.rate_hz,
-        where=flight.where,
-        vertical=flight.vertical,
+        campaign.start,
+        campaign.config,
+        rate_hz=campaign.rate_hz,
+        where=campaign.where,
         altimeter_m=altimeter_m,
-        baro_time_s=flight.baro_time_s,
     ).frame
-    rows = nav.iloc[flight.grid].reset_index(drop=True)
-    err = row_errors(flight.truth_rows, rows, flight.t0_s)
+    rows = nav.iloc[campaign.grid].reset_index(drop=True)
+    err = row_errors(campaign.truth_rows, rows, campaign.t0_s)
     return err[list(ERRORS)].to_numpy(dtype=np.float64)
 
 
-def reference_errors(flight):
+def reference_errors(campaign):
     """The errors on the grid of the navigation of the ideal log (the altimeter without
     noise): the navigator's own error, computed on the cluster like every realization."""
-    return navigate_errors(flight, flight.log, flight.altimeter_m)
+    return navigate_errors(campaign, campaign.log, campaign.altimeter_m)
 
 
-def realize(flight, errors, seed):
+def realize(campaign, errors, seed):
     """Realization ``seed`` of the Monte Carlo.
 
     Parameters
     ----------
-    flight : Flight
+    campaign : Campaign
         The ideal log, the navigator's settings, the grid and the truth on it.
     errors : sensors.error_model.SensorErrors
         The sensor-error settings.
@@ -125,7 +120,7 @@ def realize(flight, errors, seed):
     drawn : (len(DRAWN_COLUMNS),) array
         The once-per-run draws (deg/h, m/s^2).
     """
-    corrupted = corrupt_log(flight.log, errors, seed, where=flight.where)
-    series = navigate_errors(flight, corrupted, altimeter_heights(flight, seed))
+    corrupted = corrupt_log(campaign.log, errors, seed, where=campaign.where)
+    series = navigate_errors(campaign, corrupted, altimeter_heights(campaign, seed))
     terms = drawn_terms(errors, seed)
     return series, np.concatenate([terms[key] for key in DRAWN])

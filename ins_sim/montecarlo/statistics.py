@@ -14,7 +14,7 @@ import io
 import numpy as np
 import pandas as pd
 
-from ins_sim.montecarlo.covariance import OUTPUTS
+from ins_sim.analysis.covariance import OUTPUTS
 from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS
 from ins_sim.scoring.nav_errors import ERROR_DECIMALS, MARKS_S, mark_indices
 

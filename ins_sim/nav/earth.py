@@ -11,9 +11,7 @@ from numba import njit
 
 from ins_sim import constants as c
 from ins_sim.nav.attitude import wrap_deg
-
-GRAVITY_MODELS = ("manual", "somigliana", "jsbsim")
-"""Names of the gravity models; the navigator passes the index into this tuple."""
+from ins_sim.nav.config import Gravity
 
 
 @njit(cache=True)
@@ -103,15 +101,14 @@ def gravity_jsbsim_enu_mps2(lat_rad, alt_m):
 
 @njit(cache=True)
 def gravity_enu_mps2(model, lat_rad, alt_m):
-    """Gravity vector (east, north, up) in m/s^2 of model number ``model``.
-
-    ``model`` indexes GRAVITY_MODELS: 0 manual (eq. 2.1), 1 Somigliana, 2 JSBSim's.
-    The first two are normal to the ellipsoid by construction (g_x = (0, 0, -g)).
+    """Gravity vector (east, north, up) in m/s^2 of the model ``model``, a member of
+    nav.config.Gravity or its integer: MANUAL (eq. 2.1), SOMIGLIANA, JSBSIM (JSBSim's). The
+    first two are normal to the ellipsoid by construction (g_x = (0, 0, -g)).
     """
-    if model == 0:
+    if model == Gravity.MANUAL:
         g = gravity_manual_mps2(lat_rad, alt_m)
         return 0.0 * g, 0.0 * g, -g
-    if model == 1:
+    if model == Gravity.SOMIGLIANA:
         g = gravity_somigliana_mps2(lat_rad, alt_m)
         return 0.0 * g, 0.0 * g, -g
     return gravity_jsbsim_enu_mps2(lat_rad, alt_m)

@@ -11,7 +11,7 @@ sample (appendix B), every right-hand side taken at t_i with sample i:
     phi    += V2/(R_N+h) dt,  lambda += V1/((R_E+h) cos phi) dt,  h += V3 dt (3.15)
     A_z     = exp(hat(omega_z) dt) A_z,  A_x = exp(hat(Omega_x + u_x) dt) A_x (3.12)
 
-with A_z(0) = L(0) from the alignment, A_x(0) = E, V(0) = 0; with ``init="truth"`` (nav.start)
+with A_z(0) = L(0) from the alignment, A_x(0) = E, V(0) = 0; with init truth (nav.start)
 L(0), V(0) and the position are the truth's at the first navigation sample. ``navigate`` also
 runs the method ``precise`` (nav.precise) from the same start.
 
@@ -26,20 +26,18 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
-from ins_sim.constants import BARO_LOOP_TIME_S, EARTH_RATE_RADPS, IMU_RATE_HZ
-from ins_sim.exceptions import InputError
+from ins_sim.constants import EARTH_RATE_RADPS, IMU_RATE_HZ
+from ins_sim.exceptions import InputError, named
 from ins_sim.files import checks
-from ins_sim.files.runs import ALIGN_LIMITS_S, START_LIMITS, StartPoint
 from ins_sim.files.tables import NAV_COLUMNS
 from ins_sim.nav.alignment import Alignment, align, check_stationary
 from ins_sim.nav.attitude import angles_of, matmul_into, rotation_exp_into
-from ins_sim.nav.earth import GRAVITY_MODELS, gravity_enu_mps2, gravity_manual_mps2, radii_m
+from ins_sim.nav.config import Init, Method, NavigatorConfig
+from ins_sim.nav.earth import gravity_enu_mps2, gravity_manual_mps2, radii_m
 from ins_sim.nav.precise import run_precise_kernel
-from ins_sim.nav.start import INITS, truth_start
-from ins_sim.nav.vertical import BARO_TIME_LIMITS_S, VERTICAL_MODES, loop_gains
+from ins_sim.nav.start import StartPoint, check_start, truth_start
+from ins_sim.nav.vertical import loop_gains
 
-METHODS = ("manual", "precise")
-"""The navigation algorithms: the manual's Euler step (this module), and nav.precise."""
 N_STATE = 9
 """Numbers of the kernel's state per row: lat, lon (rad), h (m), V east, north, up (m/s),
 psi, theta, gamma (rad), in the order of tables.NAV_COLUMNS after t_s."""
@@ -181,17 +179,13 @@ def run_kernel(
 
 @dataclass(frozen=True)
 class Navigation:
-    """A navigation result: the alignment (None when it started from the truth), and the
-    state at each sample time from the end of alignment on as a DataFrame of
-    tables.NAV_COLUMNS."""
+    """A navigation result: the alignment (None when it started from the truth), the state at
+    each sample time from the end of alignment on as a DataFrame of tables.NAV_COLUMNS, and the
+    NavigatorConfig it ran with (its align_s the interval used)."""
 
     alignment: Alignment | None
     frame: pd.DataFrame
-    method: str
-    gravity: str
-    align_s: float
-    vertical: str = "free"
-    init: str = "align"
+    config: NavigatorConfig
 
 
 def alignment_samples(align_s, rate_hz):
@@ -202,57 +196,40 @@ def alignment_samples(align_s, rate_hz):
 def navigate(
     log,
     start,
-    align_s,
-    method="manual",
-    gravity="manual",
+    config=None,
+    *,
     rate_hz=IMU_RATE_HZ,
     where="IMU log",
-    vertical="free",
     altimeter_m=None,
-    baro_time_s=BARO_LOOP_TIME_S,
-    init="align",
     truth=None,
     truth_where="truth.csv",
-    lookahead=False,
     increments="integrating",
 ):
-    """Align on the first ``align_s`` seconds of a log (or start from the truth) and navigate
-    the rest.
+    """Align on the first ``config.align_s`` seconds of a log (or start from the truth) and
+    navigate the rest.
 
     Parameters
     ----------
     log : files.imu_log.ImuLog
         n samples: times t_s (n,), absolute rates omega_dps (n, 3) in deg/s and specific
         forces f_mps2 (n, 3) in m/s^2, instrument axes.
-    start : files.runs.StartPoint
+    start : nav.start.StartPoint
         Geodetic latitude, longitude (deg) and ellipsoidal height (m) during the alignment.
-    align_s : float
-        Length of the stationary alignment interval at the start of the log, s.
-    method : str
-        A name of METHODS: "manual" (the manual's Euler step) or "precise" (nav.precise).
-    gravity : str
-        A name of nav.earth.GRAVITY_MODELS ("manual" is eq. 2.1).
+    config : nav.config.NavigatorConfig or None
+        Method, gravity model, vertical mode (its altimeter's loop time constant), start
+        (``init``) and alignment time (default DEFAULT_ALIGN_S), checked when it was made.
     rate_hz : float
         The log's sample rate, Hz.
     where : str or Path
         What InputError names for a bad input (the log's file).
-    vertical : str
-        A name of nav.vertical.VERTICAL_MODES: "free" (the manual's), "baro2" or "baro3".
     altimeter_m : (n,) array or None
         For the baro modes, the altimeter's heights at every sample time, m.
-    baro_time_s : float
-        Time constant of the baro loops' repeated root, s.
-    init : str
-        A name of nav.start.INITS: "align" (the manual's alignment; ``start`` gives the
-        position) or "truth" (the truth state at the first navigation sample; no alignment).
     truth : DataFrame or None
-        The truth (tables.NAV_COLUMNS), for init "truth".
+        The truth (tables.NAV_COLUMNS), for init truth.
     truth_where : str or Path
         What InputError names for a missing truth row (the truth file).
-    lookahead : bool
-        Method "precise" only: its coning and sculling slopes from the samples on both sides.
     increments : str
-        Method "precise" only: what the log's samples are, a name of nav.precise.INCREMENTS
+        Method precise only: what the log's samples are, a name of nav.precise.INCREMENTS
         ("integrating", an IMU's increments; "exact", the flights' exact increments, run.json
         imu.increments).
 
@@ -265,29 +242,24 @@ def navigate(
     ------
     InputError
         An impossible start, a log too short, an alignment interval in which the aircraft
-        moves, a baro mode without an altimeter of the log's length, or init "truth"
-        without a truth row at the first navigation sample.
+        moves, a baro mode without an altimeter of the log's length, or init truth without a
+        truth row at the first navigation sample.
     """
-    for name, value, names in (
-        ("method", method, METHODS),
-        ("gravity model", gravity, GRAVITY_MODELS),
-        ("vertical mode", vertical, VERTICAL_MODES),
-        ("start", init, INITS),
-    ):
-        if value not in names:
-            raise InputError(where, f"unknown {name} {value!r}; expected one of {', '.join(names)}")
-    gravity_model = GRAVITY_MODELS.index(gravity)
-    if vertical != "free":
+    config = NavigatorConfig() if config is None else config
+    if not isinstance(config, NavigatorConfig):
+        raise TypeError(f"config must be a nav.config.NavigatorConfig, not {config!r}")
+    config = config.with_align_s(config.align_or_default_s)
+    align_s = config.align_s
+    if config.aided:
         if altimeter_m is None or len(altimeter_m) != len(log):
             raise InputError(
                 where,
-                f"vertical mode {vertical} needs altimeter heights at all {len(log)} log samples",
+                f"vertical mode {config.vertical.label} needs altimeter heights at all "
+                f"{len(log)} log samples",
             )
         if not np.isfinite(altimeter_m).all():
             raise InputError(where, "altimeter heights must all be finite")
-        checks.number(baro_time_s, where, "baro loop time constant", "s", *BARO_TIME_LIMITS_S)
-    _check_start(start, where)
-    checks.number(align_s, where, "alignment time align_s", "s", *ALIGN_LIMITS_S)
+    check_start(start, where)
     checks.number(rate_hz, where, "IMU rate", "Hz", 1.0, 1e5)
     n_align = alignment_samples(align_s, rate_hz)
     if len(log) < n_align + 2:
@@ -297,11 +269,13 @@ def navigate(
             f"{align_s:g} s",
         )
     omega_radps = np.radians(log.omega_dps)
-    if init == "truth":
+    if config.init == Init.TRUTH:
         if truth is None:
-            raise InputError(where, "--init truth needs the run's truth.csv beside the log")
+            raise InputError(
+                where, f"{named('init')} truth needs the run's truth.csv beside the log"
+            )
         state = truth_start(truth, log.t_s[n_align], truth_where)
-        _check_start(
+        check_start(
             StartPoint(np.degrees(state.lat_rad), np.degrees(state.lon_rad), state.alt_m),
             truth_where,
         )
@@ -321,12 +295,13 @@ def navigate(
         alignment = align(omega_radps[:n_align], log.f_mps2[:n_align], lat_rad)
         L0, v0 = alignment.L, np.zeros(3)
     dt_s = np.append(np.diff(log.t_s[n_align:]), 1.0 / rate_hz)
-    aid = None if vertical == "free" else np.asarray(altimeter_m, dtype=float)[n_align:]
-    gains = loop_gains(vertical, baro_time_s)
+    aid = np.asarray(altimeter_m, dtype=float)[n_align:] if config.aided else None
+    gains = loop_gains(config.vertical, config.altimeter.time_s)
     table = np.empty((len(log) - n_align, len(NAV_COLUMNS)))
     table[:, 0] = log.t_s[n_align:]
     args = (omega_radps[n_align:], log.f_mps2[n_align:], dt_s, L0, lat_rad, lon_rad, alt_m)
-    if method == "precise":
+    gravity_model = int(config.gravity)
+    if config.method == Method.PRECISE:
         k = n_align - 1  # the last sample of the alignment interval (at least a second long)
         before = (omega_radps[k], log.f_mps2[k], log.t_s[k + 1] - log.t_s[k])
         run_precise_kernel(
@@ -336,7 +311,7 @@ def navigate(
             gains,
             v0,
             before=before,
-            lookahead=lookahead,
+            lookahead=config.lookahead,
             increments=increments,
             out=table[:, 1:],
         )
@@ -345,19 +320,4 @@ def navigate(
     for angles in (slice(1, 3), slice(7, 10)):
         np.degrees(table[:, angles], out=table[:, angles])
     frame = pd.DataFrame(table, columns=list(NAV_COLUMNS), copy=False)
-    return Navigation(
-        alignment=alignment,
-        frame=frame,
-        method=method,
-        gravity=gravity,
-        align_s=align_s,
-        vertical=vertical,
-        init=init,
-    )
-
-
-def _check_start(start, where):
-    """InputError naming ``where`` unless the start position (a files.runs.StartPoint) is
-    within runs.START_LIMITS."""
-    for key, (unit, low, high, why) in START_LIMITS.items():
-        checks.number(getattr(start, key), where, f"start {key}", unit, low, high, why)
+    return Navigation(alignment=alignment, frame=frame, config=config)

@@ -208,7 +208,7 @@ def run_precise_kernel(
     lat0_rad, lon0_rad, alt0_m : float
         Position at the first sample: geodetic latitude and longitude (rad), height (m).
     gravity_model : int
-        Index into nav.earth.GRAVITY_MODELS.
+        A member of nav.config.Gravity (its integer).
     altimeter_m : (n,) array or None
         None for the free vertical channel; else the altimeter height at each sample time, m,
         mixed in with the gains (k1, k2, k3) of nav.vertical.loop_gains.

@@ -37,11 +37,8 @@ import math
 import numpy as np
 
 from ins_sim.constants import BARO_LOOP_TIME_S, HELMERT_GE_MPS2, WGS84_A_M
+from ins_sim.nav.config import Vertical
 
-VERTICAL_MODES = ("free", "baro2", "baro3")
-BARO_TIME_LIMITS_S = (1.0, 1e5)
-"""The loops' time constant: no faster than a second (with 100 Hz Euler steps a loop of a
-few sample intervals is unstable) and no slower than a day."""
 VERTICAL_RATE2_RADPS2 = 2.0 * HELMERT_GE_MPS2 / WGS84_A_M
 """omega_v^2 = 2 g_e/a, the vertical gradient of the manual's gravity (eq. 2.1), 1/s^2."""
 VERTICAL_RATE_RADPS = math.sqrt(VERTICAL_RATE2_RADPS2)
@@ -49,14 +46,14 @@ VERTICAL_RATE_RADPS = math.sqrt(VERTICAL_RATE2_RADPS2)
 
 
 def loop_gains(mode, time_s=BARO_LOOP_TIME_S):
-    """(k1, k2, k3) of a vertical mode with all roots at -1/time_s; zeros for ``free``."""
-    if mode == "free":
-        return 0.0, 0.0, 0.0
-    if mode == "baro2":
+    """(k1, k2, k3) of a vertical mode (nav.config.Vertical or its label) with all roots at
+    -1/time_s; zeros for the free channel."""
+    mode = Vertical.of(mode, "vertical")
+    if mode == Vertical.BARO2:
         return 2.0 / time_s, 1.0 / time_s**2 + VERTICAL_RATE2_RADPS2, 0.0
-    if mode == "baro3":
+    if mode == Vertical.BARO3:
         return 3.0 / time_s, 3.0 / time_s**2 + VERTICAL_RATE2_RADPS2, 1.0 / time_s**3
-    raise ValueError(f"unknown vertical mode {mode!r}")
+    return 0.0, 0.0, 0.0
 
 
 def free_error_m(bias_mps2, t_s):
@@ -67,11 +64,12 @@ def free_error_m(bias_mps2, t_s):
 
 
 def loop_error_m(mode, bias_mps2, t_s, time_s=BARO_LOOP_TIME_S):
-    """Height error (m) of a vertical mode under a vertical bias entering at t = 0, from the
-    closed forms above (free_error_m for ``free``)."""
+    """Height error (m) of a vertical mode (nav.config.Vertical or its label) under a vertical
+    bias entering at t = 0, from the closed forms above (free_error_m for the free channel)."""
+    mode = Vertical.of(mode, "vertical")
     t = np.asarray(t_s, dtype=float)
-    if mode == "baro2":
+    if mode == Vertical.BARO2:
         return bias_mps2 * time_s**2 * (1.0 - (1.0 + t / time_s) * np.exp(-t / time_s))
-    if mode == "baro3":
+    if mode == Vertical.BARO3:
         return bias_mps2 * t**2 * np.exp(-t / time_s) / 2.0
     return free_error_m(bias_mps2, t)

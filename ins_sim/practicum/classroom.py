@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import atomic, checks, imu_log, runs, tables
 from ins_sim.files.bounded import check_lines, open_error, read_settings_text
 from ins_sim.practicum.handout import HANDOUT_FILES, check_target, handout_files
@@ -97,14 +97,19 @@ def student_names(students, roster):
         names = read_roster(roster)
         if students is not None and students != len(names):
             raise InputError(
-                roster, f"holds {len(names)} names, but --students asks for {students}"
+                roster, f"holds {len(names)} names, but {named('students')} asks for {students}"
             )
     elif students is None:
-        raise InputError("class", "give the number of students (--students N) or a --roster")
+        raise InputError(
+            "class",
+            f"give the number of students ({named('students')} N) or a {named('roster')}",
+        )
     else:
         names = [f"student-{k:02d}" for k in range(1, students + 1)]
     if not 1 <= len(names) <= MAX_STUDENTS:
-        raise InputError("--students", f"expected 1 to {MAX_STUDENTS} students, found {len(names)}")
+        raise InputError(
+            Parameter("students"), f"expected 1 to {MAX_STUDENTS} students, found {len(names)}"
+        )
     return names
 
 
@@ -128,10 +133,13 @@ def _flights(source, names, heading_step_deg, duration_s):
             raise InputError(path, f"no {runs.IMU_NAME}: not a run directory")
         if heading_step_deg:
             raise InputError(
-                "--heading-step-deg", "turns the start heading of a scenario, and a run is flown"
+                Parameter("heading_step_deg"),
+                "turns the start heading of a scenario, and a run is flown",
             )
         if duration_s is not None:
-            raise InputError("--duration-s", "cuts a scenario's flight short, and a run is flown")
+            raise InputError(
+                Parameter("duration_s"), "cuts a scenario's flight short, and a run is flown"
+            )
         name = checks.check_name(path.resolve().name, path, "run name")
         return [(name, None, path)] * len(names)
     from ins_sim.flight.scenario import load_scenario  # JSBSim loads only to fly
@@ -220,9 +228,11 @@ def make_class(
     """
     from ins_sim.sensors.error_model import errors_from_mapping
 
-    seed = checks.check_seed(seed, "--seed")
+    seed = checks.check_seed(seed, Parameter("seed"))
     names = student_names(students, roster)
-    errors = errors_from_mapping({"preset": preset}, "--preset", label=lambda key: "--preset")
+    errors = errors_from_mapping(
+        {"preset": preset}, Parameter("preset"), label=lambda key: named("preset")
+    )
     check_target(out, is_class_dir, "a class folder")
     flights = _flights(source, names, heading_step_deg, duration_s)
     table = []

@@ -3,7 +3,7 @@ trajectory, and the grade).
 
 The trajectory is scored against the flight's truth (scoring.nav_errors) and against the
 reference solutions: the package's own navigator (the manual's method) on the same log with
-each of its gravity models (nav.earth.GRAVITY_MODELS). Each criterion of criteria.Criteria is
+each of its gravity models (nav.config.Gravity). Each criterion of criteria.Criteria is
 then decided at the student's last row; docs/practicum.md derives the default bounds.
 """
 
@@ -16,10 +16,11 @@ import numpy as np
 import pandas as pd
 
 from ins_sim.exceptions import InputError
-from ins_sim.files import atomic, imu_log, runs, tables
-from ins_sim.files.tables import rows_at
-from ins_sim.nav.earth import GRAVITY_MODELS
-from ins_sim.nav.navigator import navigate
+from ins_sim.files import atomic, runs
+from ins_sim.files.tables import json_bytes, rows_at
+from ins_sim.inputs import run as run_input
+from ins_sim.nav.config import Gravity, NavigatorConfig
+from ins_sim.nav.start import StartPoint
 from ins_sim.practicum import trajectory as student
 from ins_sim.practicum.handout import log_name
 from ins_sim.report import text
@@ -32,12 +33,12 @@ ANGLES = ("psi_arcmin", "theta_arcmin", "gamma_arcmin")
 @dataclass(frozen=True)
 class Key:
     """What grading the trajectories of one log takes: the run, its start point, the log's
-    sample times, the truth and the reference solutions ({gravity: navigation frame})."""
+    sample times, the truth and the reference solutions ({gravity label: navigation frame})."""
 
     run_dir: Path
     imu_path: Path
     settings: dict
-    start: runs.StartPoint
+    start: StartPoint
     align_s: float
     log_t_s: np.ndarray
     truth: pd.DataFrame
@@ -46,7 +47,7 @@ class Key:
     @property
     def nav_start_s(self):
         """The first sample time of navigation, the end of the alignment."""
-        return float(self.references[GRAVITY_MODELS[0]]["t_s"].iloc[0])
+        return float(self.references[Gravity.MANUAL.label]["t_s"].iloc[0])
 
     @property
     def nav_end_s(self):
@@ -80,8 +81,9 @@ class Key:
 
 
 def load_key(run_dir, imu=None, truth=None):
-    """Read a run (its log ``imu``, see log_name; run.json; truth.csv) and navigate the log
-    with every gravity model.
+    """Read a run (its log ``imu``, see log_name; run.json; truth.csv, checked to be the log's
+    own: inputs.run.read) and navigate the log with every gravity model (the manual's method
+    from its alignment, inputs.run.navigate_run).
 
     Parameters
     ----------
@@ -99,16 +101,15 @@ def load_key(run_dir, imu=None, truth=None):
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise InputError(run_dir, "no such run directory")
-    inp = runs.resolve(run_dir, imu_name=log_name(imu))
+    inp = run_input.resolve(run_dir, imu=log_name(imu))
     if inp.truth_path is None:
         raise InputError(run_dir, f"no {runs.TRUTH_NAME}: grading compares with the flight")
-    log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
-    truth = tables.read_csv(inp.truth_path) if truth is None else truth
+    log, truth = run_input.read(inp, truth_extra=None, truth=truth)
     references = {
-        gravity: navigate(
-            log, inp.start, inp.align_s, gravity=gravity, rate_hz=inp.rate_hz, where=inp.imu_path
+        gravity.label: run_input.navigate_run(
+            inp, log, truth, NavigatorConfig(gravity=gravity)
         ).frame
-        for gravity in GRAVITY_MODELS
+        for gravity in Gravity
     }
     return Key(
         run_dir, inp.imu_path, inp.settings, inp.start, inp.align_s, log.t_s, truth, references
@@ -307,7 +308,7 @@ def grade_lines(result):
         f"{tr['t_first_s']:.2f} to {tr['t_last_s']:.2f} s{left}",
         f"against {run['run_dir']} (log {run['imu']}): navigation t = {run['nav_start_s']:.2f} "
         f"to {run['nav_end_s']:.2f} s; references: the package's navigator with gravity "
-        f"{', '.join(GRAVITY_MODELS)}; criteria: {d['criteria_file']}",
+        f"{', '.join(Gravity.labels())}; criteria: {d['criteria_file']}",
         *criteria_table(result.criteria),
         verdict(result.criteria),
     ]
@@ -318,6 +319,6 @@ def grade_bytes(key, result, title=None):
     from ins_sim.practicum import grade_page  # matplotlib loads only to draw
 
     return {
-        GRADE_FILES["json"]: tables.json_bytes(result.document),
+        GRADE_FILES["json"]: json_bytes(result.document),
         GRADE_FILES["html"]: grade_page.build(key, result, title).encode("utf-8"),
     }

@@ -10,9 +10,10 @@ no final position, no scenario; the log is copied byte for byte.
 
 from pathlib import Path
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, named
 from ins_sim.files import atomic, imu_log, runs
 from ins_sim.files.bounded import open_error
+from ins_sim.inputs import run as run_input
 from ins_sim.nav.navigator import alignment_samples
 
 HANDOUT_FILES = ("imu.txt", "start.txt", "README.txt")
@@ -118,7 +119,7 @@ def handout_files(run_dir, imu=None, variant=None):
         raise InputError(
             run_dir, f"no {runs.SETTINGS_NAME}: a hand-out needs the run's start point"
         )
-    inp = runs.resolve(run_dir, imu_name=log_name(imu))
+    inp = run_input.resolve(run_dir, imu=log_name(imu))
     log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
     n_align = alignment_samples(inp.align_s, inp.rate_hz)
     if len(log) < n_align + 2:
@@ -157,7 +158,9 @@ def check_target(path, replaceable, what):
     """InputError unless ``path`` is free or a folder ``replaceable(path)`` allows replacing."""
     path = Path(path)
     if path.exists() and not (path.is_dir() and replaceable(path)):
-        raise InputError(path, f"exists and is not {what}; remove it or write elsewhere with --out")
+        raise InputError(
+            path, f"exists and is not {what}; remove it or write elsewhere with {named('out')}"
+        )
 
 
 def write_handout(run_dir, out, imu=None):

@@ -294,7 +294,7 @@ def match(trajectory, log_t_s, nav_start_s, truth, start):
         The first sample time of navigation (the end of the alignment), s.
     truth : DataFrame
         The flight's truth (tables.NAV_COLUMNS) at every sample time.
-    start : files.runs.StartPoint
+    start : nav.start.StartPoint
         The start point given to the student.
 
     Returns

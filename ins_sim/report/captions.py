@@ -13,9 +13,10 @@ import textwrap
 
 import numpy as np
 
+from ins_sim.exceptions import named
+from ins_sim.files.runs import increments_in
 from ins_sim.nav.vertical import VERTICAL_RATE_RADPS, free_error_m
 from ins_sim.report import text
-from ins_sim.scoring.pipeline import increments_in, navigation_settings
 
 DIVERGING_M = 10.0
 """A free vertical channel is said to diverge when its error at the end reaches this, m."""
@@ -28,14 +29,16 @@ GRAVITY_GAP = {
     "(docs/studies/vertical.md)",
     "somigliana": "the Somigliana gravity is not JSBSim's model",
 }
-"""Why a gravity model misses the gravity of a JSBSim flight, by --gravity."""
+"""Why a gravity model misses the gravity of a JSBSim flight, by the model's label."""
 
 
-IDEAL_CAUSE = (
-    "no sensor error, the log is ideal: the navigator's own errors (the alignment's tilt, the "
-    "method's integration error; --method precise --init truth shows the floor)"
-)
-"""Why the free channel of an ideal log diverges."""
+def ideal_cause():
+    """Why the free channel of an ideal log diverges."""
+    return (
+        "no sensor error, the log is ideal: the navigator's own errors (the alignment's tilt, "
+        f"the method's integration error; {named('method')} precise {named('init')} truth "
+        "shows the floor)"
+    )
 
 
 def is_ideal_log(settings, navigation):
@@ -61,15 +64,15 @@ def vertical_note(err, settings, navigation):
         return None
     b = equivalent_bias_mps2(up_m, end_s)
     causes = [
-        IDEAL_CAUSE if is_ideal_log(settings, navigation) else "a vertical accelerometer bias"
+        ideal_cause() if is_ideal_log(settings, navigation) else "a vertical accelerometer bias"
     ]
     gravity = navigation.get("gravity")
     flown_in_jsbsim = "jsbsim" in ((settings or {}).get("versions") or {})
     if flown_in_jsbsim and gravity in GRAVITY_GAP:
         causes.insert(0, GRAVITY_GAP[gravity])
-    cures = ["--vertical baro2 or baro3 (an altimeter)"]
+    cures = [f"{named('vertical')} baro2 or baro3 (an altimeter)"]
     if flown_in_jsbsim and gravity != "jsbsim":
-        cures.append("--gravity jsbsim")
+        cures.append(f"{named('gravity')} jsbsim")
     tau_s = 1.0 / VERTICAL_RATE_RADPS
     paragraph = (
         "The free vertical channel diverges (the manual's task 4.3): dh'' = dh/tau^2 + b, "
@@ -83,11 +86,10 @@ def vertical_note(err, settings, navigation):
     return "\n".join(textwrap.wrap(paragraph, NOTE_CHARS))
 
 
-def note_lines(inp, result, scored):
-    """The vertical note as lines for ``navigate`` to print (files.runs.NavigateInput ``inp``,
-    nav.navigator.Navigation ``result``, nav_errors.Scored ``scored``); [] without one."""
-    navigation = navigation_settings(inp, result, None)
-    note = vertical_note(scored.errors, inp.settings, navigation)
+def note_lines(settings, navigation, scored):
+    """The vertical note as lines for ``navigate`` to print (run.json ``settings``, the
+    navigator's ``navigation`` settings, nav_errors.Scored ``scored``); [] without one."""
+    note = vertical_note(scored.errors, settings, navigation)
     return note.split("\n") if note else []
 
 

@@ -1,5 +1,5 @@
-"""The page, figure and table of ``compare``: several scored results of one flight side by
-side (compare.html, compare.png, compare.json).
+"""The page, figure and table of ``compare`` (app.compare): several scored results of one
+flight side by side (compare.html, compare.png).
 
 Each panel of the figure reads on a log scale, magnitudes |error|, when the results' largest
 magnitudes differ by more than LOG_RATIO (an ideal log beside a tactical IMU's), or always with
@@ -7,19 +7,13 @@ magnitudes differ by more than LOG_RATIO (an ideal log beside a tactical IMU's),
 """
 
 import html
-from pathlib import Path
 
 import numpy as np
 
-from ins_sim.exceptions import InputError
-from ins_sim.files import atomic, tables
+from ins_sim.exceptions import named
 from ins_sim.report import page, panels, plots, text
-from ins_sim.scoring.compare import check_same_flight, labels_of, load, score_all
 from ins_sim.scoring.nav_errors import drift_rates
 
-COMPARE_FILES = {"html": "compare.html", "png": "compare.png", "json": "compare.json"}
-DEFAULT_OUT = "compare"
-"""Folder, inside the first result's folder, that ``compare`` writes by default."""
 TABLE_HEADER = [
     "result",
     "method",
@@ -140,8 +134,8 @@ def table_rows(labels, results, summaries):
         rows.append(
             [
                 label,
-                str(r.navigation.get("method", "-")),
-                str(r.navigation.get("gravity", "-")),
+                "-" if r.config is None else r.config.method.label,
+                "-" if r.config is None else r.config.gravity.label,
                 f"{s['nav_time_s']:g}",
                 cell(e["horizontal_m"]["end"]),
                 cell(e["horizontal_m"]["max_abs"]),
@@ -157,20 +151,13 @@ def table_rows(labels, results, summaries):
     return rows
 
 
-def compare(paths, labels=None, out=None, log=None):
-    """Compare the results at ``paths``; write compare.html, compare.png and compare.json into
-    ``out`` (default: DEFAULT_OUT in the first result's folder); ``log`` as compare_figure's.
-    Returns (lines, paths written)."""
-    if len(paths) < 2:
-        raise InputError("compare", "give two results or more to compare")
-    results = [load(p) for p in paths]
-    check_same_flight(results)
-    names = labels_of(results, labels)
-    scored = score_all(results)
+def build(names, results, scored, log=None):
+    """(compare.html text, compare.png bytes, the table's rows) of the results (scoring.compare
+    Result, one flight) labelled ``names`` and scored (nav_errors.Scored each); ``log`` as
+    compare_figure's."""
     summaries = [s.summary for s in scored]
     longest = max(scored, key=lambda s: len(s.errors))
-    scenario = results[0].settings.get("scenario") or str(results[0].truth_path)
-    title = f"{scenario}: {len(results)} navigation results compared"
+    title = f"{scenario_of(results)}: {len(results)} navigation results compared"
     liftoff_s = plots.liftoff_nav_s(
         results[0].settings,
         longest.truth_rows,
@@ -196,7 +183,7 @@ def compare(paths, labels=None, out=None, log=None):
         + ", ".join(html.escape(n) for n in logged)
         + f"; results differing by more than {LOG_RATIO:g} times read so, magnitudes below "
         f"1e-{LOG_DECADES} of the largest (zero included) on the axis' floor "
-        "(compare --log, --no-log to choose).</p>"
+        f"(compare {named('log')}, {named('no_log')} to choose).</p>"
         if logged
         else ""
     )
@@ -212,24 +199,9 @@ def compare(paths, labels=None, out=None, log=None):
             ("Flight", flight),
         ],
     )
-    document = {
-        "results": [
-            {
-                "label": label,
-                "nav_csv": str(r.nav_path),
-                "truth_csv": str(r.truth_path),
-                "navigation": r.navigation,
-                **s,
-            }
-            for label, r, s in zip(names, results, summaries)
-        ]
-    }
-    out_dir = Path(out) if out is not None else results[0].nav_path.parent / DEFAULT_OUT
-    files = {
-        out_dir / COMPARE_FILES["html"]: page_text.encode("utf-8"),
-        out_dir / COMPARE_FILES["png"]: png,
-        out_dir / COMPARE_FILES["json"]: tables.json_bytes(document),
-    }
-    atomic.write_files(files)  # the three as one step: a kill leaves the earlier set whole
-    lines = [f"{len(results)} results of {scenario}:"] + text.text_table(TABLE_HEADER, rows)
-    return lines, list(files)
+    return page_text, png, rows
+
+
+def scenario_of(results):
+    """What a comparison's title names: the first result's scenario, else its truth file."""
+    return results[0].settings.get("scenario") or str(results[0].truth_path)

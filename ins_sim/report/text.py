@@ -86,17 +86,17 @@ def format_summary(summary):
 
 
 def navigation_lines(inp, result):
-    """The short text ``navigate`` prints of a result (files.runs.NavigateInput ``inp``,
+    """The short text ``navigate`` prints of a result (inputs.run.NavigateInput ``inp``,
     nav.navigator.Navigation ``result``): alignment (or the truth start), latitude estimate,
     final position."""
     a = result.alignment
+    config = result.config
     frame = result.frame
     first, last = frame.iloc[0], frame.iloc[-1]
     lines = [
         f"navigated {inp.imu_path}: {len(frame)} samples from t = {first['t_s']:.2f} s to "
-        f"{last['t_s']:.2f} s after {result.align_s:g} s of alignment; method {result.method}, "
-        f"gravity {result.gravity}, "
-        f"vertical {result.vertical}",
+        f"{last['t_s']:.2f} s after {config.align_s:g} s of alignment; method "
+        f"{config.method.label}, gravity {config.gravity.label}, vertical {config.vertical.label}",
     ]
     if a is None:
         lines.append(

@@ -17,9 +17,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter
 from ins_sim.files import runs, tables
 from ins_sim.files.tables import time_keys
+from ins_sim.nav.config import Init, NavigatorConfig
 from ins_sim.scoring.nav_errors import score
 
 
@@ -33,6 +34,8 @@ class Result:
     truth: pd.DataFrame
     settings: dict
     navigation: dict
+    config: NavigatorConfig | None = None
+    """The navigator's settings its summary records (None for a result without them)."""
 
 
 def load(path):
@@ -63,6 +66,9 @@ def load(path):
         )
     settings_path = truth_path.parent / runs.SETTINGS_NAME
     navigation = saved.get("navigation") if isinstance(saved.get("navigation"), dict) else {}
+    config = (
+        NavigatorConfig.from_settings(navigation, summary_file) if "method" in navigation else None
+    )
     return Result(
         nav_path=nav_path,
         truth_path=truth_path,
@@ -70,6 +76,7 @@ def load(path):
         truth=tables.read_csv(truth_path),
         settings=tables.read_json(settings_path) if settings_path.is_file() else {},
         navigation=navigation,
+        config=config,
     )
 
 
@@ -117,17 +124,17 @@ def labels_of(results, labels=None):
     if labels is not None:
         if len(labels) != len(results):
             raise InputError(
-                "--labels", f"{len(labels)} labels for {len(results)} results; give one per result"
+                Parameter("labels"),
+                f"{len(labels)} labels for {len(results)} results; give one per result",
             )
         return list(labels)
     auto = []
     for r in results:
-        nav = r.navigation
-        if nav.get("name"):
-            auto.append(str(nav["name"]))
-        elif nav.get("method") and nav.get("gravity"):
-            start = ", from truth" if nav.get("init") == "truth" else ""
-            auto.append(f"{nav['method']}, gravity {nav['gravity']}{start}")
+        if r.navigation.get("name"):
+            auto.append(str(r.navigation["name"]))
+        elif r.config is not None:
+            start = ", from truth" if r.config.init == Init.TRUTH else ""
+            auto.append(f"{r.config.method.label}, gravity {r.config.gravity.label}{start}")
         else:
             auto.append(str(r.nav_path))
     return [str(r.nav_path) if auto.count(a) > 1 else a for a, r in zip(auto, results)]

@@ -3,7 +3,7 @@ run.json under ``sensor_errors.NAME`` (docs/formats.md)."""
 
 from pathlib import Path
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, Parameter
 from ins_sim.files import checks, imu_log, runs, tables
 from ins_sim.sensors.error_model import corrupt_log, record
 
@@ -29,7 +29,7 @@ def corrupt_run(run_dir, errors, seed, name, preset=None):
     sensor_errors.NAME. Returns the path of the new log. Both files are written atomically,
     the log first; nothing is written when the run, its log or its run.json is unreadable."""
     run_dir = Path(run_dir)
-    checks.check_name(name, "--name", "sensor-error name")
+    checks.check_name(name, Parameter("name"), "sensor-error name")
     if not (run_dir / runs.IMU_NAME).is_file():
         raise InputError(run_dir, f"no run directory with {runs.IMU_NAME} here")
     settings_path = run_dir / runs.SETTINGS_NAME

@@ -19,13 +19,14 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ins_sim.constants import ARCSEC_RAD, DEG_RAD, HOUR_S, IMU_RATE_HZ
-from ins_sim.files import imu_log, runs
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
 from ins_sim.flight.stationary import stationary
+from ins_sim.inputs import run as run_input
 from ins_sim.nav.attitude import frame_matrices, rotation_exp
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import earth_rate_enu_radps, transport_rate_enu_radps
 from ins_sim.nav.navigator import alignment_samples, navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.studies.common import ALIGN_S, LAT_DEG, StudyResult, markdown_table, sample_at, thin
 
 MANOEUVRE_S = 600.0
@@ -70,17 +71,18 @@ def run(run_dir=None):
         log, start, align_s = manoeuvring_log()
         source = "a synthetic manoeuvre at rest (rolling, pitching, yawing by a few deg/s)"
     else:
-        inp = runs.resolve(run_dir)
-        log, start, align_s = imu_log.read_log(inp.imu_path, inp.rate_hz), inp.start, inp.align_s
+        inp = run_input.resolve(run_dir)
+        log, start, align_s = run_input.read(inp)[0], inp.start, inp.align_s
         source = f"the flight {run_dir}"
     rate_hz = IMU_RATE_HZ if run_dir is None else inp.rate_hz
     n0 = alignment_samples(align_s, rate_hz)
     nu_radps = BIAS_DPH * DEG_RAD / HOUR_S
     omega_biased = log.omega_dps.copy()
     omega_biased[n0:] += np.degrees(nu_radps)
-    ideal = navigate(log, start, align_s, rate_hz=rate_hz).frame
+    config = NavigatorConfig(align_s=align_s)
+    ideal = navigate(log, start, config, rate_hz=rate_hz).frame
     biased = navigate(
-        ImuLog(log.t_s, omega_biased, log.f_mps2), start, align_s, rate_hz=rate_hz
+        ImuLog(log.t_s, omega_biased, log.f_mps2), start, config, rate_hz=rate_hz
     ).frame
     L, L_b = frame_matrices(ideal), frame_matrices(biased)
     beta_sim = beta_from(L_b, L)

@@ -14,14 +14,17 @@ cosh(t / 571 s) whatever the method, and over an hour its error would swamp the 
 budget this study is about.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ins_sim.files import imu_log, tables
+from ins_sim.exceptions import Parameter
+from ins_sim.inputs import run as run_input
+from ins_sim.nav.config import NavigatorConfig
+from ins_sim.parameters import flag
 from ins_sim.scoring import nav_errors
-from ins_sim.scoring.pipeline import increments_of, navigate_log
-from ins_sim.sensors.altimeter import altimeter_m
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 from ins_sim.studies.common import StudyResult, flight_input, markdown_table, report_samples, thin
 
@@ -42,26 +45,16 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
     """The four lines of the budget of the flight in ``run_dir``, with the sensor errors of
     ``preset`` (a name of sensors.presets.PRESETS) on the last."""
     inp = flight_input(run_dir, "budget")
-    sensor_errors = errors_from_mapping({"preset": preset}, "--preset")
-    log = imu_log.read_log(inp.imu_path, inp.rate_hz)
-    truth = tables.read_csv(inp.truth_path)
+    sensor_errors = errors_from_mapping({"preset": preset}, Parameter("preset"))
+    log, truth = run_input.read(inp)
     seed = inp.settings.get("seed") or 0
     gravity = "jsbsim" if inp.settings.get("aircraft") else "manual"
-    heights = altimeter_m(truth, log.t_s, where=inp.truth_path)
-    increments = increments_of(inp)
+    base = NavigatorConfig(gravity=gravity, vertical=VERTICAL)
+    heights = run_input.altimeter_heights(inp, log, truth, base)
 
     def navigated(log_used, method, init, lookahead=False):
-        nav = navigate_log(
-            inp,
-            log_used,
-            truth,
-            method=method,
-            gravity=gravity,
-            vertical=VERTICAL,
-            altimeter_m=heights,
-            init=init,
-            lookahead=lookahead,
-        )
+        config = replace(base, method=method, init=init, lookahead=lookahead)
+        nav = run_input.navigate_run(inp, log_used, truth, config, altimeter_m=heights)
         return errors_of(truth, nav.frame)
 
     corrupted = corrupt_log(log, sensor_errors, seed, where=inp.imu_path)
@@ -73,7 +66,7 @@ def run(run_dir=None, preset=DEFAULT_PRESET):
     }
     lookahead_gain_m = (
         None  # exact increments: the precise method adds no slope term for the next sample to move
-        if increments == "exact"
+        if inp.increments == "exact"
         else float(
             np.abs(
                 navigated(log, "precise", "truth", True)[1] - lines["precise, from truth"][1]
@@ -139,9 +132,14 @@ def _markdown(table, run_dir, preset, seed, gravity, align_s, lookahead_gain_m):
     order = [c for c in (f"{m} min" for m in BUDGET_MIN) if c in wide.columns] + ["end"]
     wide = wide.loc[list(dict.fromkeys(table["line"])), order].reset_index()
     duration_min = float(end["t_min"].iloc[0])
+    flags = {p: flag(p) for p in ("preset", "seed")}
+    init, method = flag("init"), flag("method")
+    corrupt = (
+        f"python -m ins_sim corrupt {run_dir} {flags['preset']} {preset} {flags['seed']} {seed}"
+    )
     return f"""# Study: the error budget of a flight
 
-Rerun: `python -m ins_sim study budget {run_dir} --preset {preset}`
+Rerun: `python -m ins_sim study budget {run_dir} {flags["preset"]} {preset}`
 (`make studies` flies `scenarios/cruise-1h.yaml` first).
 
 How much of a navigation error is the algorithm's, how much the alignment's and how much the
@@ -151,12 +149,12 @@ use the `{gravity}` gravity model (the one the log was made with) and the `baro3
 true height, so that the free vertical channel, unstable with the time constant 571 s whatever
 the method (see [vertical](vertical.md)), does not swamp the horizontal budget over an hour.
 
-1. **manual, from truth** (`navigate --init truth`): the manual's method started from the true
+1. **manual, from truth** (`navigate {init} truth`): the manual's method started from the true
    position, velocity and attitude at the end of the alignment interval, on the ideal log.
    What it shows is the error of its explicit Euler step alone: the specific force resolved
    with the attitude at the start of each interval (not over it), the Coriolis and gravity
    terms and the position taken at t_i.
-2. **precise, from truth** (`navigate --method precise --init truth`): the floor. The same start
+2. **precise, from truth** (`navigate {method} precise {init} truth`): the floor. The same start
    and log with the rotation vector and its coning term, the rotation and sculling terms of
    the velocity, the Earth and transport rates over the interval and the trapezoid rule for
    position ([algorithms.md](../algorithms.md), "The navigator, method precise"). What is
@@ -171,7 +169,7 @@ the method (see [vertical](vertical.md)), does not swamp the horizontal budget o
    thousandths of a degree; the heading error then grows a cross-track error with the
    distance flown.
 4. **manual, aligned, {preset}**: the log with the `{preset}` preset's sensor errors put in
-   (`python -m ins_sim corrupt {run_dir} --preset {preset} --seed {seed}` writes this log, to
+   (`{corrupt}` writes this log, to
    the file's decimals),
    aligned and navigated as in line 3. Turn-on biases, noise, scale factors and misalignments
    now enter both the alignment and the navigation.

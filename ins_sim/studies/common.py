@@ -9,6 +9,7 @@ from matplotlib.figure import Figure
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, runs
+from ins_sim.inputs import run as run_input
 from ins_sim.report.plots import png_bytes
 
 ALIGN_S = 180.0
@@ -36,13 +37,13 @@ class StudyResult:
 
 
 def flight_input(run_dir, study):
-    """The resolved run (files.runs.NavigateInput) a flight study works on; InputError unless
+    """The resolved run (inputs.run.NavigateInput) a flight study works on; InputError unless
     ``run_dir`` is a run directory with truth.csv (the truth its comparisons need)."""
     if run_dir is None:
         raise InputError(
             f"study {study}", "give a run directory with truth.csv, e.g. runs/cruise-1h"
         )
-    inp = runs.resolve(run_dir)
+    inp = run_input.resolve(run_dir)
     if inp.truth_path is None:
         raise InputError(run_dir, f"the {study} study needs {runs.TRUTH_NAME} in the run directory")
     return inp

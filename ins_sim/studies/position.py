@@ -22,15 +22,15 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ins_sim.constants import DEG_RAD, EARTH_RATE_RADPS, HOUR_S, IMU_RATE_HZ, MG_MPS2, WGS84_A_M
-from ins_sim.files import imu_log, tables
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
 from ins_sim.files.tables import match_times
 from ins_sim.flight.stationary import stationary
+from ins_sim.inputs import run as run_input
 from ins_sim.nav.attitude import frame_matrices
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import gravity_manual_mps2, position_errors_m, radii_m
 from ins_sim.nav.navigator import alignment_samples, navigate
-from ins_sim.sensors.altimeter import altimeter_m
+from ins_sim.nav.start import StartPoint
 from ins_sim.studies.common import (
     ALIGN_S,
     DURATION_S,
@@ -78,7 +78,9 @@ def simulate_north_m(term, value, duration_s=DURATION_S):
         f[n0:, 1] += value * MG_MPS2
     else:
         omega[n0:, 0] += value / HOUR_S
-    nav = navigate(ImuLog(log.t_s, omega, f), StartPoint(0.0, 0.0, 0.0), ALIGN_S).frame
+    nav = navigate(
+        ImuLog(log.t_s, omega, f), StartPoint(0.0, 0.0, 0.0), NavigatorConfig(align_s=ALIGN_S)
+    ).frame
     north, _, _ = position_errors_m(
         0.0, 0.0, 0.0, nav["lat_deg"].to_numpy(), nav["lon_deg"].to_numpy(), nav["alt_m"].to_numpy()
     )
@@ -122,20 +124,14 @@ def flight_cases(run_dir, inp=None):
     the truth height, so that the unstable vertical channel stays out of the comparison.
     ``inp``: the run already resolved (studies.common.flight_input)."""
     inp = inp or flight_input(run_dir, "position")
-    log = imu_log.read_log(inp.imu_path, inp.rate_hz)
-    truth = tables.read_csv(inp.truth_path)
-    heights = altimeter_m(truth, log.t_s)
+    log, truth = run_input.read(inp)
+    config = NavigatorConfig(gravity="jsbsim", vertical="baro3")
+    heights = run_input.altimeter_heights(inp, log, truth, config)
     n0 = alignment_samples(inp.align_s, inp.rate_hz)
 
     def navigated(f_mps2):
-        nav = navigate(
-            ImuLog(log.t_s, log.omega_dps, f_mps2),
-            inp.start,
-            inp.align_s,
-            gravity="jsbsim",
-            rate_hz=inp.rate_hz,
-            vertical="baro3",
-            altimeter_m=heights,
+        nav = run_input.navigate_run(
+            inp, ImuLog(log.t_s, log.omega_dps, f_mps2), truth, config, altimeter_m=heights
         ).frame
         return np.column_stack(
             position_errors_m(

@@ -18,10 +18,12 @@ from matplotlib.figure import Figure
 
 from ins_sim.constants import BARO_LOOP_TIME_S, IMU_RATE_HZ, MG_MPS2
 from ins_sim.files.imu_log import ImuLog
-from ins_sim.files.runs import StartPoint
 from ins_sim.flight.stationary import stationary
+from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.navigator import alignment_samples, navigate
+from ins_sim.nav.start import StartPoint
 from ins_sim.nav.vertical import VERTICAL_RATE_RADPS, loop_error_m
+from ins_sim.parameters import flag
 from ins_sim.sensors.altimeter import altimeter_m
 from ins_sim.studies.common import (
     ALIGN_S,
@@ -47,8 +49,7 @@ def simulate_up_m(b_mps2, duration_s=DURATION_S, vertical="free"):
     nav = navigate(
         ImuLog(log.t_s, log.omega_dps, f),
         StartPoint(LAT_DEG, 0.0, 0.0),
-        ALIGN_S,
-        vertical=vertical,
+        NavigatorConfig(align_s=ALIGN_S, vertical=vertical),
         altimeter_m=heights,
     ).frame
     return nav["t_s"].to_numpy() - ALIGN_S, nav["alt_m"].to_numpy()
@@ -129,7 +130,7 @@ and for baro3 c' = k3 e, an estimate of the accelerometer bias. With every root 
 characteristic polynomial at -1/T (T = {BARO_LOOP_TIME_S:g} s), a bias b gives
 dh = b T^2 (1 - (1 + t/T) e^(-t/T)) with baro2 (a standing error b T^2) and dh = b t^2 e^(-t/T)/2
 with baro3 (a peak of 2 b T^2/e^2 = {peak3:.1f} m for 1 mg at t = 2T, then back to zero).
-Run them with `python -m ins_sim navigate RUN --vertical baro3`.
+Run them with `python -m ins_sim navigate RUN {flag("vertical")} baro3`.
 
 An aircraft at rest at {LAT_DEG} deg, aligned on an ideal log; the bias enters along the true
 vertical after the alignment; the altimeter reads the true height.

@@ -1,28 +1,31 @@
-"""``python -m ins_sim montecarlo``: N realizations of the sensor errors on one flight, run on
-Dask, their statistics beside the covariance model, written into ``montecarlo-NAME/`` whole.
+"""``montecarlo``: N realizations of the sensor errors on one flight, run on Dask
+(montecarlo.engine, montecarlo.realization), their statistics (montecarlo.statistics) beside
+the covariance model (analysis.covariance), written into ``montecarlo-NAME/`` whole.
 
 Files (docs/formats.md): ``stats.csv`` (statistics.py), ``runs.parquet`` (each realization's
 end errors and once-per-run draws), ``summary.json`` (the settings and the statistics at the
-marks), ``montecarlo.html`` and ``montecarlo.png`` (page.py).
+marks), ``montecarlo.html`` and ``montecarlo.png`` (montecarlo.page).
 """
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ins_sim import __version__
-from ins_sim.exceptions import InputError
+from ins_sim.analysis.covariance import covariance_model
+from ins_sim.app.outcome import Outcome, Status, wrote_line
+from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import atomic, checks, imu_log, runs, tables
+from ins_sim.inputs import run as run_input
 from ins_sim.montecarlo import engine, statistics
-from ins_sim.montecarlo.covariance import covariance_model
-from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS, Flight
-from ins_sim.nav.earth import GRAVITY_MODELS
+from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS, Campaign
+from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.navigator import alignment_samples
-from ins_sim.nav.vertical import VERTICAL_MODES
 from ins_sim.report import text
 from ins_sim.sensors.altimeter import Altimeter, altimeter_m
 from ins_sim.sensors.error_model import errors_to_mapping
+from ins_sim.version import __version__
 
 KIND = "ins_sim montecarlo"
 LONG_FLIGHT_S = 3600.0
@@ -73,9 +76,7 @@ def monte_carlo(
     preset=None,
     name=None,
     out=None,
-    gravity="manual",
-    vertical="free",
-    altimeter=None,
+    config=None,
     step_s=None,
     workers=1,
     scheduler=None,
@@ -102,11 +103,10 @@ def monte_carlo(
         preset, else "custom"): the folder montecarlo-NAME in the run directory.
     out : str, Path or None
         The folder to write instead.
-    gravity, vertical : str
-        The navigator's gravity model and vertical mode (nav.vertical.VERTICAL_MODES).
-    altimeter : sensors.altimeter.Altimeter or None
-        The baro modes' altimeter: its bias (m), white noise (sigma per sample, m; drawn per
-        realization, realization.py) and loop time constant (s); its seed is not used.
+    config : nav.config.NavigatorConfig or None
+        The navigator's settings (the manual's method; default NavigatorConfig()); the baro
+        modes' altimeter gives its bias (m), white noise (sigma per sample, m; drawn per
+        realization, montecarlo.realization) and loop time constant (s); its seed is not used.
     step_s : float or None
         The statistics' time step, s (default 1 s, 10 s for flights longer than an hour).
     workers, scheduler, client, dashboard_port
@@ -124,25 +124,28 @@ def monte_carlo(
     -------
     MonteCarloResult
     """
-    n_runs = checks.check_seed(n_runs, "--runs", "number of runs")
+    n_runs = checks.check_seed(n_runs, Parameter("n_runs"), "number of runs")
     if not 2 <= n_runs <= MAX_RUNS:
-        raise InputError("--runs", f"expected 2 to {MAX_RUNS} runs, found {n_runs}")
-    seed = checks.check_seed(seed, "--seed")
-    name = checks.check_name(name or preset or "custom", "--name", "Monte Carlo name")
-    altimeter = altimeter or Altimeter()
+        raise InputError(Parameter("n_runs"), f"expected 2 to {MAX_RUNS} runs, found {n_runs}")
+    seed = checks.check_seed(seed, Parameter("seed"))
+    name = checks.check_name(name or preset or "custom", Parameter("name"), "Monte Carlo name")
+    config = config or NavigatorConfig()
+    if config.method != Method.MANUAL or config.init != Init.ALIGN:
+        raise InputError(
+            Parameter("config"),
+            "the Monte Carlo (and its covariance model) is of the manual's method from its "
+            "alignment",
+        )
     if client is None:
         engine.check_cluster(workers, scheduler)
-    if gravity not in GRAVITY_MODELS:
-        raise InputError("--gravity", f"unknown gravity model {gravity!r}")
-    if vertical not in VERTICAL_MODES:
-        raise InputError("--vertical", f"unknown vertical mode {vertical!r}")
-    inp = runs.resolve(run_dir)
+    inp = run_input.resolve(run_dir, align_s=config.align_s)
     if inp.truth_path is None:
         raise InputError(run_dir, f"a Monte Carlo scores against {runs.TRUTH_NAME}: none here")
+    config = config.with_align_s(inp.align_s)
     out_dir = Path(out) if out is not None else Path(run_dir) / f"montecarlo-{name}"
     if out_dir.exists() and not is_montecarlo_dir(out_dir):
         raise InputError(
-            out_dir, "exists and is not a Monte Carlo's folder; remove it or give --out"
+            out_dir, f"exists and is not a Monte Carlo's folder; remove it or give {named('out')}"
         )
     log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
     truth = tables.read_csv(inp.truth_path)
@@ -156,35 +159,24 @@ def monte_carlo(
     duration_s = float(log.t_s[-1] - log.t_s[n_align])
     if step_s is None:
         step_s = LONG_STEP_S if duration_s > LONG_FLIGHT_S else STEP_S
-    step_s = checks.number(step_s, "--step-s", "--step-s", "s", 1.0 / inp.rate_hz, duration_s)
+    step_s = checks.number(step_s, Parameter("step_s"), None, "s", 1.0 / inp.rate_hz, duration_s)
     grid = grid_rows(n_nav, inp.rate_hz, step_s)
     heights = None
-    if vertical != "free":
+    altimeter = config.altimeter
+    if config.aided:
         base = Altimeter(bias_m=altimeter.bias_m, time_s=altimeter.time_s)
         heights = altimeter_m(truth, log.t_s, base, where=inp.truth_path)
-        checks.number(altimeter.noise_m, "--baro-noise-m", "--baro-noise-m", "m", 0.0)
-    flight = Flight(
+    campaign = Campaign(
         log=log,
         start=inp.start,
-        align_s=inp.align_s,
         rate_hz=inp.rate_hz,
-        gravity=gravity,
-        vertical=vertical,
+        config=config,
         altimeter_m=heights,
-        baro_noise_m=float(altimeter.noise_m) if vertical != "free" else 0.0,
-        baro_time_s=float(altimeter.time_s),
         grid=grid,
         truth_rows=at_samples.iloc[n_align + grid].reset_index(drop=True),
         where=str(inp.imu_path),
     )
-    navigation = {
-        "gravity": gravity,
-        "vertical": vertical,
-        "align_s": inp.align_s,
-        "altimeter": None
-        if vertical == "free"
-        else {"bias_m": altimeter.bias_m, "noise_m": altimeter.noise_m, "time_s": altimeter.time_s},
-    }
+    navigation = config.settings()
     fingerprint = {
         "imu_sha256": runs.file_digest(inp.imu_path),
         "truth_sha256": runs.file_digest(inp.truth_path),
@@ -201,9 +193,9 @@ def monte_carlo(
         inp.rate_hz,
         errors,
         grid,
-        vertical=vertical,
+        vertical=config.vertical.label,
         baro_bias_m=altimeter.bias_m,
-        baro_noise_m=flight.baro_noise_m,
+        baro_noise_m=altimeter.noise_m if config.aided else 0.0,
         baro_time_s=altimeter.time_s,
     )
     batches = engine.Batches(out_dir, fingerprint)
@@ -212,12 +204,12 @@ def monte_carlo(
     drawn = np.empty((n_runs, len(DRAWN_COLUMNS)))
     if client is not None:
         resumed, ideal = engine.run_realizations(
-            client, flight, errors, seed, n_runs, batches, series, drawn, progress
+            client, campaign, errors, seed, n_runs, batches, series, drawn, progress
         )
     else:
         with engine.client_of(workers, scheduler, dashboard_port) as own:
             resumed, ideal = engine.run_realizations(
-                own, flight, errors, seed, n_runs, batches, series, drawn, progress
+                own, campaign, errors, seed, n_runs, batches, series, drawn, progress
             )
     t_grid = log.t_s[n_align + grid]
     stats = statistics.statistics(series, t_grid, t_grid - log.t_s[n_align], ideal, model)
@@ -270,3 +262,35 @@ def end_lines(summary):
     return [f"at the end of navigation ({t_end:g} s), {summary['runs']} runs:"] + text.text_table(
         header, [[str(x) for x in row] for row in rows], left_columns=0
     )
+
+
+def run(run_dir=None, *, n_runs, errors, progress=None, **settings):
+    """The ``montecarlo`` command: monte_carlo (``settings`` are its keyword parameters) of
+    the run (default: the newest), its pace and the statistics at the end; Ctrl-C keeps the
+    completed batches for ``resume`` and ends with Status.INTERRUPTED."""
+    run_dir = runs.latest_run() if run_dir is None else run_dir
+    done = [0]
+
+    def counted(number, total):
+        done[0] = number
+        if progress is not None:
+            progress(number, total)
+
+    wall0 = time.perf_counter()
+    try:
+        result = monte_carlo(run_dir, n_runs, errors, progress=counted, **settings)
+    except KeyboardInterrupt:
+        return Outcome(
+            status=Status.INTERRUPTED,
+            problem=f"interrupted after {done[0]} of {n_runs} runs; the completed batches are "
+            f"kept: run the same command with {named('resume')} to go on",
+        )
+    wall_s = time.perf_counter() - wall0
+    computed = n_runs - result.resumed_runs
+    lines = [
+        f"{n_runs} runs ({result.resumed_runs} from earlier batches) in {wall_s:.1f} s: "
+        f"{computed / wall_s:.2f} runs/s",
+        *end_lines(result.summary),
+        wrote_line(result.written),
+    ]
+    return Outcome(lines, result.written)

@@ -1,20 +1,20 @@
 """The Allan deviation of a sensor channel with its confidence interval, the curve the
 sensor-error model predicts, and the model's terms fitted back to the measured curve.
 
-Overlapping Allan deviation: sensors.allan.allan_deviation, at cluster sizes m spaced
+Overlapping Allan deviation: analysis.allan.allan_deviation, at cluster sizes m spaced
 CLUSTERS_PER_DECADE per decade up to a tenth of the record. Confidence interval of each
 point: sigma (1 -+ d), d = 1/sqrt(2 (K - 1)), K = floor(n/m) the number of independent
 clusters (IEEE Std 952-1997 annex C; El-Sheimy, Hou and Niu, IEEE Trans. Instrum. Meas.
 57(1), 2008, eq. 11), about one standard error.
 
-The model's Allan variance is the sum of its independent terms (sensors.allan):
+The model's Allan variance is the sum of its independent terms (analysis.allan):
 
     sigma^2(tau) = q^2/(4 tau^2) + N^2/tau + sigma_m^2 G(tau/T) + K^2 tau/3
 
 quantisation of the increments with the remainder carried (an angle error uniform within
 +-q/2, independent from sample to sample: (1 + 4 + 1) q^2/12 over 2 tau^2; IEEE 952's
 3 Q^2/tau^2 with Q = q/sqrt(12)), white noise N (slope -1/2), the first-order Gauss-Markov
-bias of steady sigma_m and correlation time T (sensors.allan.markov_deviation, peaking at
+bias of steady sigma_m and correlation time T (analysis.allan.markov_deviation, peaking at
 about 0.62 sigma_m near tau = 1.9 T: the bias-instability hump), and the random walk K (slope
 +1/2). The fit: for each T of a log-spaced grid, the non-negative weighted least squares of
 the four coefficients (each point weighted by 1/d^2 on the relative residual), exact by trying
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ins_sim.sensors.allan import allan_deviation, markov_deviation
+from ins_sim.analysis.allan import allan_deviation, markov_deviation
 
 CLUSTERS_PER_DECADE = 8
 MIN_CLUSTERS = 10

@@ -1,0 +1,113 @@
+"""``allan RUN --imu NAME``: the Allan deviation of the six channels of a corrupted log, the
+curves its sensor-error settings predict, and the fitted terms against the settings
+(analysis.allan_log), written into ``allan-NAME/`` whole (allan.csv, allan.json, allan.png,
+allan.html)."""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ins_sim.analysis.allan_log import CHANNELS, MIN_STATIONARY_S, UNITS, fit_log
+from ins_sim.app.outcome import Outcome, wrote_line
+from ins_sim.exceptions import InputError, Parameter
+from ins_sim.files import atomic, checks, imu_log, runs, tables
+from ins_sim.inputs import run as run_input
+from ins_sim.report import allan_page, plots
+from ins_sim.sensors.error_model import errors_from_mapping
+
+CSV_DECIMALS = 12
+"""Digits after the point of allan.csv's deviations: accelerometers' reach 1e-6 m/s^2."""
+FILES = ("allan.csv", "allan.json", "allan.png", "allan.html")
+KIND = "ins_sim allan"
+
+
+def allan(run_dir, imu, out=None):
+    """The Allan deviation of imu-NAME.txt of a run against its settings.
+
+    Parameters
+    ----------
+    run_dir : str or Path
+        A run directory holding imu.txt, run.json and the corrupted log.
+    imu : str
+        NAME of imu-NAME.txt (or that file's name), recorded in run.json's sensor_errors.
+    out : str, Path or None
+        The folder to write (default RUN/allan-NAME).
+
+    Returns
+    -------
+    (table, written): the fit table (DataFrame, one row per channel) and the paths written.
+    """
+    run_dir = Path(run_dir)
+    file_name = imu if imu.endswith(".txt") else runs.corrupted_name(imu)
+    name = file_name.removeprefix("imu-").removesuffix(".txt")
+    checks.check_name(name, Parameter("imu"), "log name")
+    inp = run_input.resolve(run_dir, imu=file_name)
+    ideal = imu_log.read_log(run_dir / runs.IMU_NAME, rate_hz=inp.rate_hz)
+    corrupted = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
+    if len(ideal) != len(corrupted) or not np.array_equal(ideal.t_s, corrupted.t_s):
+        raise InputError(inp.imu_path, f"does not have the sample times of {runs.IMU_NAME}")
+    entries = inp.settings.get("sensor_errors") or {}
+    entry = next(
+        (v for v in entries.values() if isinstance(v, dict) and v.get("imu") == file_name), None
+    )
+    settings_path = run_dir / runs.SETTINGS_NAME
+    if entry is None:
+        raise InputError(settings_path, f"no sensor_errors entry records {file_name}")
+    errors = errors_from_mapping(entry.get("errors"), settings_path)
+    dt_s = 1.0 / inp.rate_hz
+    fit = fit_log(ideal, corrupted, errors, inp.rate_hz)
+    if fit.samples * dt_s < MIN_STATIONARY_S:
+        raise InputError(
+            inp.imu_path,
+            f"the aircraft is at rest for {fit.samples * dt_s:g} s only; the Allan deviation "
+            f"needs {MIN_STATIONARY_S:g} s (a stationary run: python -m ins_sim stationary)",
+        )
+    table = pd.DataFrame(fit.rows)
+    csv = {"tau_s": fit.curve.tau_s, "half_width": fit.curve.half_width}
+    for k, channel in enumerate(CHANNELS):
+        key = channel.replace(" ", "_")
+        csv[f"{key}_adev"] = fit.curve.adev[:, k]
+        csv[f"{key}_model"] = fit.models[channel]
+    title = f"{inp.settings.get('scenario') or 'run'}: Allan deviation of {file_name}"
+    png = plots.png_bytes(allan_page.figure(fit.curve, fit.models, fit.presets, title))
+    document = {
+        "kind": KIND,
+        "run": str(run_dir),
+        "imu": file_name,
+        "stationary_s": fit.samples * dt_s,
+        "units": UNITS,
+        "fits": fit.rows,
+    }
+    out_dir = Path(out) if out is not None else run_dir / f"allan-{name}"
+    files = {
+        "allan.csv": tables.format_csv(
+            pd.DataFrame(csv), {key: CSV_DECIMALS for key in csv if key != "tau_s"} | {"tau_s": 4}
+        ),
+        "allan.json": tables.json_bytes(document),
+        "allan.png": png,
+        "allan.html": allan_page.html_page(fit, title, png, runs.IMU_NAME, dt_s).encode("utf-8"),
+    }
+    with atomic.directory(out_dir, replaceable=_is_allan_dir) as tmp:
+        for file_name_out in FILES:
+            (tmp / file_name_out).write_bytes(files[file_name_out])
+    return table, tuple(out_dir / f for f in FILES)
+
+
+def _is_allan_dir(path):
+    """An earlier allan output (allan.json of KIND) or an empty folder may be replaced."""
+    path = Path(path)
+    if not any(path.iterdir()):
+        return True
+    try:
+        return tables.read_json(path / "allan.json").get("kind") == KIND
+    except (InputError, OSError):
+        return False
+
+
+def run(run_dir=None, *, imu, out=None):
+    """The ``allan`` command: allan() of the run (default: the newest) and its fit table."""
+    run_dir = runs.latest_run() if run_dir is None else run_dir
+    table, written = allan(run_dir, imu, out=out)
+    shown = table.to_string(index=False, float_format=lambda x: f"{x:.4g}")
+    return Outcome([*shown.split("\n"), wrote_line(written)], written)

@@ -1,0 +1,109 @@
+"""``ins-sim montecarlo``: N realizations of the sensor errors on a run (app.montecarlo)."""
+
+import os
+import sys
+from pathlib import Path
+
+from ins_sim.parameters import flag
+
+EXAMPLES = """examples:
+  %(prog)s runs/cruise-1h --runs 1000 --preset tactical --gravity jsbsim
+  %(prog)s runs/cruise-1h --runs 1000 --preset tactical --scheduler tcp://HOST:8786
+  %(prog)s runs/cruise-1h --runs 1000 --preset tactical --resume        # after Ctrl-C
+"""
+
+
+def configure(p):
+    from ins_sim.cli.options import add_altimeter_flags, add_choice, add_error_flags, add_run
+    from ins_sim.nav.config import Gravity, Vertical
+
+    add_run(p)
+    p.add_argument(
+        flag("n_runs"),
+        dest="n_runs",
+        type=int,
+        required=True,
+        help="number of realizations N (>= 2)",
+    )
+    p.add_argument(
+        flag("seed"),
+        type=int,
+        default=0,
+        help="seed S; realization k draws from (S, k) (default 0)",
+    )
+    add_error_flags(p)
+    add_choice(p, "gravity", Gravity, "gravity model")
+    add_choice(
+        p, "vertical", Vertical, "vertical channel: free, baro2 or baro3 (altimeter from truth.csv)"
+    )
+    add_altimeter_flags(p, seed=False)
+    p.add_argument(
+        flag("step_s"),
+        type=float,
+        help="time step of the statistics, s (default 1, or 10 for flights over an hour)",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        flag("workers"),
+        type=int,
+        default=os.cpu_count() or 1,
+        help="worker processes of the local Dask cluster on 127.0.0.1 (default: the cores)",
+    )
+    where.add_argument(
+        flag("scheduler"), help="address tcp://HOST:PORT of a running Dask scheduler to use instead"
+    )
+    p.add_argument(
+        flag("dashboard_port"),
+        type=int,
+        help="serve the local cluster's Dask dashboard on 127.0.0.1:PORT (needs bokeh; "
+        "default: none)",
+    )
+    p.add_argument(
+        flag("name"), help="NAME of the folder montecarlo-NAME (default: the preset, else custom)"
+    )
+    p.add_argument(flag("out"), type=Path, help="folder to write instead of RUN/montecarlo-NAME")
+    p.add_argument(
+        flag("resume"),
+        action="store_true",
+        help="take the realizations an interrupted run of the same settings kept",
+    )
+    p.add_argument(
+        flag("no_report"), action="store_true", help="skip montecarlo.html and montecarlo.png"
+    )
+    p.add_argument(flag("quiet"), action="store_true", help="no progress bar")
+
+
+def run(args):
+    from ins_sim.app import montecarlo
+    from ins_sim.cli.options import altimeter_of, errors_of
+    from ins_sim.nav.config import NavigatorConfig
+
+    errors = errors_of(args, "montecarlo")
+    config = NavigatorConfig(
+        gravity=args.gravity, vertical=args.vertical, altimeter=altimeter_of(args)
+    )
+    show, close = None, lambda: None
+    if not args.quiet and sys.stderr.isatty():
+        from ins_sim.cli.progress import count_bar
+
+        show, close = count_bar(sys.stderr)
+    try:
+        return montecarlo.run(
+            args.path,
+            n_runs=args.n_runs,
+            errors=errors,
+            progress=show,
+            seed=args.seed,
+            preset=args.preset,
+            name=args.name,
+            out=args.out,
+            config=config,
+            step_s=args.step_s,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            dashboard_port=args.dashboard_port,
+            resume=args.resume,
+            report=not args.no_report,
+        )
+    finally:
+        close()

@@ -185,7 +185,7 @@ def sensor_errors_line(name, entry):
 
 
 def navigation_rows(navigation):
-    """[(setting, value)] of the navigator's settings (scoring.pipeline.navigation_settings)."""
+    """[(setting, value)] of the navigator's settings (nav.config.NavigatorConfig.settings)."""
     rows = [
         ("method", str(navigation.get("method", "-"))),
         ("gravity", str(navigation.get("gravity", "-"))),

@@ -7,22 +7,21 @@ import pytest
 from standins import RecordingFdm, state
 
 from ins_sim.flight.aircraft import load_aircraft
+from ins_sim.flight.phases import Level, Takeoff, Turn
 from ins_sim.flight.pilot import FlightError, Pilot
-from ins_sim.flight.scenario import Phase
 
 DT_S = 0.01
 
 
 AIRBORNE = dict(alt_m=1000.0, h_agl_m=800.0, vc_mps=120.0, wow=0.0, theta_rad=math.radians(3.0))
-LEVEL = Phase(name="cruise", kind="level", duration_s=1000.0, alt_m=1000.0)
+LEVEL = Level(name="cruise", duration_s=1000.0, alt_m=1000.0)
 
 
 def _pilot_in_the_air(phases=(LEVEL,)):
     """A pilot that has flown a take-off and is now in ``phases``, airborne."""
     fdm = RecordingFdm()
-    takeoff = Phase(
+    takeoff = Takeoff(
         name="take-off",
-        kind="takeoff",
         throttle=0.95,
         pitch_deg=6.5,
         until_agl_m=100.0,
@@ -40,9 +39,8 @@ def _pilot_in_the_air(phases=(LEVEL,)):
 def test_takeoff_releases_brakes_sets_thrust_and_rotates_nose_up():
     fdm = RecordingFdm()
     ac = load_aircraft("737")
-    takeoff = Phase(
+    takeoff = Takeoff(
         name="take-off",
-        kind="takeoff",
         throttle=0.95,
         pitch_deg=6.5,
         until_agl_m=100.0,
@@ -68,7 +66,7 @@ def test_loops_push_the_right_way():
 
 
 def test_turn_banks_toward_the_turn():
-    turn = Phase(name="right", kind="turn", turn_deg=90.0, bank_deg=12.0, max_s=300.0)
+    turn = Turn(name="right", turn_deg=90.0, bank_deg=12.0, max_s=300.0)
     pilot, fdm, t = _pilot_in_the_air((turn,))
     pilot.step(state(**AIRBORNE), t)
     assert fdm.last["aileron"] > 0.0
@@ -93,7 +91,7 @@ def test_envelope_violations_end_the_flight_naming_phase_and_time(change, messag
 
 
 def test_a_phase_out_of_time_fails():
-    turn = Phase(name="slow turn", kind="turn", turn_deg=90.0, bank_deg=12.0, max_s=1.0)
+    turn = Turn(name="slow turn", turn_deg=90.0, bank_deg=12.0, max_s=1.0)
     pilot, _, t = _pilot_in_the_air((turn,))
     with pytest.raises(
         FlightError,

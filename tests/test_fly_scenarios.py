@@ -13,6 +13,7 @@ from flights import flown, scenario_names
 from ins_sim.constants import JSBSIM_EARTH_RATE_RADPS
 from ins_sim.files import imu_log, tables
 from ins_sim.flight.jsbsim_fdm import columns
+from ins_sim.flight.phases import Climb, Heading, Level, Takeoff, Turn
 from ins_sim.flight.scenario import (
     ALT_TOLERANCE_M,
     BANK_RANGE_DEG,
@@ -144,7 +145,7 @@ def test_pitch_within_the_manuals_limits(name):
     result, truth, _, _ = _run(name)
     low, high = CLIMB_PITCH_RANGE_DEG
     for phase in result.scenario.phases:
-        if phase.kind == "climb" and phase.name in set(truth["phase"]):
+        if isinstance(phase, Climb) and phase.name in set(truth["phase"]):
             pitch = _phase_rows(truth, phase.name)["theta_deg"]
             assert (
                 low - PITCH_MARGIN_DEG <= pitch.min() and pitch.max() <= high + PITCH_MARGIN_DEG
@@ -169,11 +170,11 @@ def test_bank_within_the_manuals_limits_in_turns(name):
     low, high = BANK_RANGE_DEG
     assert truth["gamma_deg"].abs().max() <= high
     for phase in result.scenario.phases:
-        if phase.kind not in ("turn", "heading") or phase.name not in set(truth["phase"]):
+        if not isinstance(phase, Turn | Heading) or phase.name not in set(truth["phase"]):
             continue
         rows = _phase_rows(truth, phase.name)
         turned = _turned_deg(rows)
-        if phase.kind == "turn":
+        if isinstance(phase, Turn):
             remaining = phase.turn_deg - turned
         else:
             remaining = (phase.heading_deg - rows["heading_deg"].to_numpy() + 180.0) % 360.0 - 180.0
@@ -195,13 +196,13 @@ def test_each_phase_reaches_its_target(name):
         rows = _phase_rows(truth, phase.name)
         completed = phase in _completed_phases(result, truth)
         end = truth.iloc[min(rows.index[-1] + 1, len(truth) - 1)]  # the state that ended the phase
-        if phase.kind == "takeoff" and completed:
+        if isinstance(phase, Takeoff) and completed:
             assert end["h_agl_m"] >= phase.until_agl_m - 1.0
-        if phase.kind == "climb":
+        if isinstance(phase, Climb):
             hold_m = phase.alt_m
             if completed:
                 assert abs(end["alt_m"] - phase.alt_m) <= ALT_TOLERANCE_M
-        if phase.kind == "level":
+        if isinstance(phase, Level):
             hold_m = (
                 phase.alt_m
                 if phase.alt_m is not None
@@ -212,10 +213,10 @@ def test_each_phase_reaches_its_target(name):
             if completed:
                 assert end["t_s"] - rows["t_s"].iloc[0] >= phase.duration_s - 0.02
                 assert abs(end["alt_m"] - hold_m) <= ALT_TOLERANCE_M
-        if phase.kind == "turn" and completed:
+        if isinstance(phase, Turn) and completed:
             turned = _turned_deg(truth.iloc[rows.index[0] : rows.index[-1] + 2])[-1]
             assert abs(turned - phase.turn_deg) <= HEADING_TOLERANCE_DEG
-        if phase.kind == "heading" and completed:
+        if isinstance(phase, Heading) and completed:
             assert (
                 abs((end["heading_deg"] - phase.heading_deg + 180.0) % 360.0 - 180.0)
                 <= HEADING_TOLERANCE_DEG

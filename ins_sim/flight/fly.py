@@ -17,7 +17,7 @@ the flight model during the alignment, so a flight's files are the same with or 
 import math
 import time
 from array import array
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -236,13 +236,8 @@ def phase_entries(flight):
         ]
     entries = []
     for (name, t_s), phase in zip(flight.phase_starts, flight.scenario.phases):
-        targets = {
-            f.name: getattr(phase, f.name)
-            for f in fields(phase)
-            if f.name not in ("name", "kind") and getattr(phase, f.name) is not None
-        }
         entries.append(
-            {"name": name, "start_s": round(t_s, 4), "kind": phase.kind, "targets": targets}
+            {"name": name, "start_s": round(t_s, 4), "kind": phase.kind, "targets": phase.targets()}
         )
     return entries
 

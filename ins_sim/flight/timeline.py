@@ -2,18 +2,10 @@
 phase from its targets, re-estimated as the phases begin, so that the bar's length follows
 the flight and fills when it ends.
 
-Estimates (s), each at most the phase's ``max_s``:
-  takeoff  rotate_speed / ROLL_ACCEL_MPS2 (a roll at constant acceleration) then
-           until_agl_m / INITIAL_CLIMB_MPS;
-  climb    the height to climb / climb_mps;
-  level    duration_s;
-  turn, heading  the angle turned / the rate of a coordinated turn, g tan(bank) / V
-           (V: the phase's speed, else the aircraft's cruise speed), plus ROLL_IN_S.
+Each phase's estimate (s) is its kind's ``estimate_s`` (flight.phases: a take-off's roll and
+first climb, a climb's height over its rate, a level phase's duration, a turn's angle at the
+rate of a coordinated turn), at most its ``max_s``; the constants here are those estimates'.
 """
-
-import math
-
-from ins_sim.constants import STANDARD_GRAVITY_MPS2
 
 ROLL_ACCEL_MPS2 = 2.0
 """Mean acceleration of a take-off roll, about 0.2 g (the 737 here: 86.6 m/s in 38 s)."""
@@ -23,11 +15,6 @@ ROLL_IN_S = 5.0
 """Time to roll into and out of a turn."""
 
 
-def _turn_s(phase, angle_deg, speed_mps):
-    rate_radps = STANDARD_GRAVITY_MPS2 * math.tan(math.radians(phase.bank_deg)) / speed_mps
-    return math.radians(abs(angle_deg)) / rate_radps + ROLL_IN_S
-
-
 def phase_estimates_s(scenario):
     """Expected length (s) of each phase of a flight.scenario.Scenario, in order."""
     aircraft = scenario.aircraft
@@ -35,25 +22,10 @@ def phase_estimates_s(scenario):
     heading_deg = scenario.start.heading_deg
     estimates = []
     for phase in scenario.phases:
-        speed_mps = phase.speed_mps or aircraft.cruise_speed_mps
-        if phase.kind == "takeoff":
-            estimate = (
-                aircraft.rotate_speed_mps / ROLL_ACCEL_MPS2 + phase.until_agl_m / INITIAL_CLIMB_MPS
-            )
-            height_m += phase.until_agl_m
-        elif phase.kind == "climb":
-            estimate = abs(phase.alt_m - height_m) / phase.climb_mps
-            height_m = phase.alt_m
-        elif phase.kind == "level":
-            estimate = phase.duration_s
-        elif phase.kind == "turn":
-            estimate = _turn_s(phase, phase.turn_deg, speed_mps)
-            heading_deg = (heading_deg + phase.turn_deg) % 360.0
-        else:  # heading: the shorter way round
-            angle_deg = (phase.heading_deg - heading_deg + 180.0) % 360.0 - 180.0
-            estimate = _turn_s(phase, angle_deg, speed_mps)
-            heading_deg = phase.heading_deg
+        estimate = phase.estimate_s(aircraft, height_m, heading_deg)
         estimates.append(min(estimate, phase.max_s) if phase.max_s else estimate)
+        height_m = phase.height_after_m(height_m)
+        heading_deg = phase.heading_after_deg(heading_deg)
     return estimates
 
 

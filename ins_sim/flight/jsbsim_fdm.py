@@ -1,4 +1,6 @@
-"""The one module that imports ``jsbsim``: its flight model behind SI units and the manual's axes.
+"""The one module that imports ``jsbsim`` (when a flight model is made, so that reading a
+scenario, whose phases use the state's field names, does not load it): its flight model behind
+SI units and the manual's axes.
 
 Every quantity crosses from JSBSim into the package here, once, as a scaled property read
 (docs/jsbsim.md): feet, knots and slugs become metres, m/s and kg; the geodetic NED velocity
@@ -19,8 +21,6 @@ import shutil
 import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
-
-import jsbsim
 
 from ins_sim.constants import FT_M, JSBSIM_RATE_HZ, KT_MPS, LBF_N, SLUG_KG
 
@@ -108,6 +108,8 @@ def root_dir():
     folder, where the wheel ships it. jsbsim.get_default_root_dir() looks beside the running
     interpreter's prefix only, and fails when jsbsim is imported from another environment's
     site-packages (a PYTHONPATH or a .pth file)."""
+    import jsbsim
+
     package = Path(jsbsim.__file__).resolve().parent
     return package if (package / "aircraft").is_dir() else Path(jsbsim.get_default_root_dir())
 
@@ -137,6 +139,8 @@ class Fdm:
     def __init__(self, model):
         os.environ.setdefault("JSBSIM_DEBUG", "0")  # the constructor reads it: no banner on stdout
         root = root_dir()
+        import jsbsim
+
         self.exec = jsbsim.FGFDMExec(str(root))
         self.exec.set_debug_level(0)
         with tempfile.TemporaryDirectory(prefix="ins_sim_model_") as aircraft_dir:
@@ -237,4 +241,6 @@ class Fdm:
 
 def version():
     """The jsbsim package's version, for run.json."""
+    import jsbsim
+
     return jsbsim.__version__

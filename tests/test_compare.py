@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from units import CM
 
+import ins_sim
 from ins_sim import cli
 from ins_sim.constants import WGS84_A_M
 from ins_sim.files import tables
@@ -155,13 +156,75 @@ def test_labels(run, tmp_path, capsys):
     assert "--labels: 1 labels for 2 results" in capsys.readouterr().err
 
 
-def test_a_copy_of_the_flight_is_the_same_flight(run, tmp_path):
+def table_cells(line):
+    """The cells of a line of compare's printed table: columns stand two blanks apart or more
+    (a cell holds single blanks at most: "manual, gravity manual")."""
+    return re.split(r" {2,}", line.strip())
+
+
+def shown(cell, value):
+    """True when a printed table cell is ``value`` rounded for display: 3 decimals, or 3
+    significant digits in exponent form (half a unit of the last digit either way)."""
+    x = float(cell)
+    if "e" in cell:
+        return abs(x - value) <= 0.5e-2 * abs(x) * 1.0001
+    return abs(x - value) <= 0.5e-3 * 1.0001
+
+
+def test_a_copy_of_the_flight_is_the_same_flight(run, tmp_path, capsys):
+    """A copy of the run is another truth.csv with the same rows: compare takes the two for one
+    flight, and what it writes and prints is the comparison of the two results, each as it
+    scores on its own against its own truth (ins_sim.score): compare.json's errors are those
+    numbers exactly, and each line of the table shows them (end, peak and RMS of the
+    horizontal error, the vertical end and peak, |dV| and heading peaks, and the drift rate
+    recomputed here as the horizontal end over the navigation time)."""
     copy = tmp_path / "copy"
     shutil.copytree(run, copy)
-    assert (
-        cli.main(["compare", str(run), str(copy / "nav-somi.csv"), "--out", str(tmp_path / "cmp")])
-        == 0
-    )
+    out = tmp_path / "cmp"
+    capsys.readouterr()
+    assert cli.main(["compare", str(run), str(copy / "nav-somi.csv"), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    alone = [
+        ins_sim.score(run, run / "nav.csv").summary,
+        ins_sim.score(copy, copy / "nav-somi.csv").summary,
+    ]
+    # the two results are told apart: Somigliana's gravity on a log of eq. 2.1 climbs away
+    assert abs(alone[1]["errors"]["up_m"]["end"] - alone[0]["errors"]["up_m"]["end"]) > 10 * CM
+
+    results = json.loads((out / "compare.json").read_text())["results"]
+    assert [r["label"] for r in results] == ["manual, gravity manual", "somi"]
+    assert [Path(r["nav_csv"]) for r in results] == [run / "nav.csv", copy / "nav-somi.csv"]
+    assert [Path(r["truth_csv"]) for r in results] == [run / "truth.csv", copy / "truth.csv"]
+    for r, s in zip(results, alone):
+        assert r["samples"] == s["samples"] and r["nav_time_s"] == s["nav_time_s"]
+        assert r["errors"] == s["errors"]  # the same floats: JSON keeps them exactly
+
+    header = printed.index(next(line for line in printed if line.startswith("result ")))
+    assert printed[header - 1].startswith("2 results of ")
+    rows = printed[header + 1 : header + 3]
+    written = ", ".join(str(out / name) for name in ("compare.html", "compare.png", "compare.json"))
+    assert printed[header + 3 :] == [f"wrote {written}"]
+    for line, label, gravity, s in zip(
+        rows, ("manual, gravity manual", "somi"), ("manual", "somigliana"), alone
+    ):
+        cells = table_cells(line)
+        assert cells[:4] == [label, "manual", gravity, f"{s['nav_time_s']:g}"], line
+        e = s["errors"]
+        rate_mps = e["horizontal_m"]["end"] / s["nav_time_s"]
+        expected = [
+            e["horizontal_m"]["end"],
+            e["horizontal_m"]["max_abs"],
+            e["horizontal_m"]["rms"],
+            e["up_m"]["end"],
+            e["up_m"]["max_abs"],
+            e["velocity_mps"]["max_abs"],
+            e["psi_arcmin"]["max_abs"],
+            rate_mps * 3600.0 / 1000.0,  # km/h
+            rate_mps * 3600.0 / 1852.0,  # international nautical miles per hour
+        ]
+        assert len(cells) == 4 + len(expected), line
+        for cell, value in zip(cells[4:], expected):
+            assert shown(cell, value), (line, cell, value)
 
 
 def refused(args, capsys, out):

@@ -5,18 +5,21 @@ magnified, horizontal and vertical errors on their own axes, velocity in cm/s wh
 ``navigate`` writes them beside nav.csv."""
 
 import base64
+import io
+import itertools
 import re
 import struct
 
 import numpy as np
 import pytest
 from circle import circle_truth
-from matplotlib.colors import to_hex
+from matplotlib.colors import to_hex, to_rgb
+from matplotlib.image import imread
 
 from ins_sim import cli
 from ins_sim.files import runs, tables
 from ins_sim.nav.vertical import free_error_m
-from ins_sim.report import captions, panels, plots, text
+from ins_sim.report import captions, panels, plots
 from ins_sim.report import page as report_page
 from ins_sim.scoring import nav_errors
 
@@ -102,6 +105,97 @@ def png_size(data):
     return struct.unpack(">II", data[16:24])
 
 
+SUMMARY_QUANTITIES = (
+    ("horizontal_m", "horizontal position", "m"),
+    ("north_m", "north position", "m"),
+    ("east_m", "east position", "m"),
+    ("up_m", "vertical position", "m"),
+    ("velocity_mps", "velocity |dV|", "m/s"),
+    ("v_east_mps", "east velocity", "m/s"),
+    ("v_north_mps", "north velocity", "m/s"),
+    ("v_up_mps", "vertical velocity", "m/s"),
+    ("psi_arcmin", "heading psi", "arcmin"),
+    ("theta_arcmin", "pitch theta", "arcmin"),
+    ("gamma_arcmin", "roll gamma", "arcmin"),
+)
+"""The rows of the summary table (scoring/nav_errors.py): column of errors.csv, what it is and
+its unit, which is also the unit shown."""
+MARKS_MIN = (1, 5, 10, 30, 60)
+"""Navigation times the summary quotes (issue 4), when the run reaches them to a sample."""
+
+
+def cell(x):
+    """A number as the summary table shows it (report/text.py): 3 decimals, exponent form
+    with 3 significant digits below 0.01 in its unit, 0 as 0.000."""
+    return f"{x:.3f}" if x == 0.0 or abs(x) >= 0.01 else f"{x:.2e}"
+
+
+def expected_summary_table(err):
+    """(header, rows) of the summary table made here from the errors with numpy: the last
+    sample, the largest magnitude, the root mean square, and the sample nearest each mark the
+    run reaches to within one sample interval."""
+    t = err["nav_time_s"].to_numpy()
+    dt = np.median(np.diff(t))
+    marks = []
+    for m in MARKS_MIN:
+        k = int(np.argmin(np.abs(t - 60.0 * m)))
+        if abs(t[k] - 60.0 * m) <= dt + 1e-9:
+            marks.append((m, k))
+    header = ["error", "unit", "end", "max |.|", "RMS"] + [f"{m} min" for m, _ in marks]
+    rows = []
+    for column, label, unit in SUMMARY_QUANTITIES:
+        x = err[column].to_numpy()
+        figures = [x[-1], np.abs(x).max(), np.sqrt(np.mean(np.square(x)))]
+        rows.append([label, unit] + [cell(v) for v in figures + [x[k] for _, k in marks]])
+    return header, rows
+
+
+def expected_drift_line(err):
+    """The drift-rate line: the horizontal error at the end over the navigation time, in
+    km/h and international nautical miles (1852 m) per hour."""
+    t_s = err["nav_time_s"].iloc[-1]
+    rate_mps = err["horizontal_m"].iloc[-1] / t_s
+    return (
+        f"horizontal drift rate {rate_mps * 3.6:.3f} km/h = {rate_mps * 3600.0 / 1852.0:.3f} "
+        f"nmi/h (horizontal error at the end / {t_s:g} s of navigation)"
+    )
+
+
+def decoded(png):
+    """The RGB pixels (rows from the top, values 0-1) of PNG bytes, decoded by Pillow through
+    matplotlib.image.imread."""
+    return imread(io.BytesIO(png), format="png")[..., :3]
+
+
+DARK = 0.25
+"""A pixel whose brightest channel is below this is an Axes' frame (black spines) or text."""
+
+
+def frames(rgb, min_side_px=150):
+    """(top, bottom, left, right) rows and columns of every Axes frame drawn in an image: two
+    dark vertical runs at least ``min_side_px`` long starting on the same row, joined at the
+    top and at the bottom by rows dark all the way between them. Found from the pixels only."""
+    dark = rgb.max(axis=2) < DARK
+    padded = np.pad(dark, ((1, 1), (0, 0))).astype(np.int8)
+    steps = np.diff(padded, axis=0)
+    sides = []
+    for x in range(dark.shape[1]):
+        starts, ends = np.flatnonzero(steps[:, x] == 1), np.flatnonzero(steps[:, x] == -1)
+        sides += [(x, a, b) for a, b in zip(starts, ends) if b - a >= min_side_px]
+    across = np.cumsum(np.pad(dark, ((0, 0), (1, 0))), axis=1)
+    found = set()
+    for left, top_l, end_l in sides:
+        for right, top_r, end_r in sides:
+            if right - left < min_side_px or abs(top_r - top_l) > 2:
+                continue
+            full = (across[:, right + 1] - across[:, left]) >= 0.98 * (right + 1 - left)
+            rows = np.flatnonzero(full[: min(end_l, end_r)])
+            rows = rows[rows >= min(top_l, top_r)]
+            if len(rows) and rows[0] <= max(top_l, top_r) + 1 and rows[-1] - rows[0] >= min_side_px:
+                found.add((int(rows[0]), int(rows[-1]), left, right))
+    return sorted(found)
+
+
 def visible_text(page):
     """The page without its style sheet and image data: what a reader sees as text."""
     page = re.sub(r"<style>.*?</style>", "", page, flags=re.DOTALL)
@@ -122,11 +216,13 @@ def test_html_is_self_contained_and_holds_the_table(scored, built):
     for s in sources:
         width, height = png_size(base64.b64decode(s.split(",", 1)[1]))
         assert width >= 700 and height >= 300  # a panel cut whole from the 1600 px figure
-    _header, rows = text.table(scored[3])
+    _, _, err, _ = scored
+    header, rows = expected_summary_table(err)
+    assert "<tr>" + "".join(f"<th>{h}</th>" for h in header) + "</tr>" in page
     for row in rows:
         cells = [f"<td>{c}</td>" for c in row[:2]] + [f'<td class="num">{c}</td>' for c in row[2:]]
-        assert "<tr>" + "".join(cells) + "</tr>" in page
-    assert text.drift_line(scored[3]) in page
+        assert "<tr>" + "".join(cells) + "</tr>" in page, row
+    assert expected_drift_line(err) in page
     assert page.count("<b>What you see.</b>") == 7
 
 
@@ -165,8 +261,96 @@ def test_html_has_the_settings_as_tables_and_no_raw_json(built):
 
 @pytest.mark.xdist_group("report")
 def test_report_png_is_the_multi_panel_figure(built):
-    _, png = built
+    """report.png decoded: 16 x 17.5 in at 100 dpi, seven framed panels on a grid of four rows
+    of two equal cells, the eighth cell (bottom right) text without a frame (docs/report.md),
+    and each panel of the page cut whole out of this one drawing, pixel for pixel."""
+    page, png = built
     assert png_size(png) == (1600, 1750)
+    rgb = decoded(png)
+    found = frames(rgb)
+    assert len(found) == 7, found
+    rows = sorted({(top, bottom) for top, bottom, _, _ in found})
+    columns = sorted({(left, right) for _, _, left, right in found})
+    assert len(rows) == 4 and len(columns) == 2, found
+    assert found == sorted(
+        (r + c) for r in rows for c in columns if (r, c) != (rows[3], columns[1])
+    )
+    heights = {bottom - top for top, bottom in rows}
+    widths = {right - left for left, right in columns}
+    assert max(heights) - min(heights) <= 1 and max(widths) - min(widths) <= 1
+    assert min(widths) > 0.4 * 1600 and min(heights) > 0.15 * 1750
+    assert columns[0][1] < columns[1][0] and all(a[1] < b[0] for a, b in itertools.pairwise(rows))
+    (top, bottom), (left, right) = rows[3], columns[1]
+    text_cell = rgb[top : bottom + 1, left : right + 1].max(axis=2) < DARK
+    assert text_cell.sum() > 2000  # the settings and the summary in monospace
+    assert not text_cell.all(axis=1).any() and not text_cell.all(axis=0).any()  # no frame
+
+    cuts = [decoded(base64.b64decode(s)) for s in re.findall(r'src="data:[^,]*,([^"]*)"', page)]
+    order = [r + c for r in rows for c in columns][:7]  # the page's panels, row by row
+    assert len(cuts) == len(order) == len(report_page.PANEL_TITLES)
+    for cut, (top, bottom, left, right) in zip(cuts, order):
+        (c_top, c_bottom, c_left, c_right), *more = frames(cut)
+        assert not more and (c_bottom - c_top, c_right - c_left) == (bottom - top, right - left)
+        y0, x0 = top - c_top, left - c_left
+        assert y0 >= 0 and x0 >= 0
+        np.testing.assert_array_equal(cut, rgb[y0 : y0 + cut.shape[0], x0 : x0 + cut.shape[1]])
+
+
+def every_error_pair(duration_s):
+    """Like scored_pair, but every error the report draws grows at a rate and sign of its own
+    (north up, east down, height, each velocity and angle), so that no line of a panel lies
+    on another or on the zero line."""
+    truth = circle_truth(55.7, 37.6, 3000.0, 6000.0, 200.0, duration_s, t0_s=180.0)
+    nav = truth.drop(columns="phase").copy()
+    tau = nav["t_s"].to_numpy() - nav["t_s"].iloc[0]
+    for column, rate in (
+        ("lat_deg", 1e-6),
+        ("lon_deg", -1.8e-6),
+        ("alt_m", 0.1),
+        ("v_east_mps", -2e-3),
+        ("v_north_mps", 1e-3),
+        ("v_up_mps", 1e-4),
+        ("theta_deg", -0.5e-5),
+        ("gamma_deg", 2e-5),
+    ):
+        nav[column] += rate * tau
+    nav["psi_deg"] = (nav["psi_deg"] + 1e-5 * tau + 180.0) % 360.0 - 180.0
+    truth_rows, nav_rows = tables.match_times(truth, nav)
+    err = nav_errors.errors(truth, nav)
+    return truth_rows, nav_rows, err, nav_errors.summarise(err)
+
+
+DRAWN = (
+    ("track", {"tab:red": 0.15}),  # the navigated track, magnified, about a circle of 12 km
+    ("altitude", {"black": 0.8, "tab:red": 0.4}),  # truth and navigation
+    ("horizontal", {"tab:blue": 0.4, "tab:orange": 0.4}),  # north, east
+    ("vertical", {"tab:green": 0.4}),  # up
+    ("velocity", {"tab:orange": 0.4, "tab:blue": 0.4}),  # east, north
+    ("vertical_velocity", {"tab:green": 0.4}),  # up
+    ("attitude", {"tab:blue": 0.4, "tab:orange": 0.4, "tab:green": 0.4}),  # psi, theta, gamma
+)
+"""The panels of report.png row by row and, for each line they draw, its colour and the least
+fraction of the panel's width it spans. A time plot's line runs the whole axis (it may hide
+behind another line, the legend or a note in places); a legend's sample of the colour is
+about 25 px, 4 % of a panel; the track spans the circle flown."""
+COLOUR_TOLERANCE = 0.15
+"""Largest difference per channel (0-1) from a line's colour for a pixel to be of that line."""
+
+
+@pytest.mark.xdist_group("report")
+def test_every_panel_of_report_png_draws_its_lines():
+    """Each framed panel of report.png, found in the pixels, holds the lines it is there for,
+    in their colours, drawn across it."""
+    _, png = report_page.build(nav_errors.Scored(*every_error_pair(120.0)), SETTINGS, NAVIGATION)
+    rgb = decoded(png)
+    found = frames(rgb)
+    assert len(found) == len(DRAWN)
+    for (name, lines), (top, bottom, left, right) in zip(DRAWN, found):
+        inside = rgb[top + 2 : bottom - 1, left + 2 : right - 1]
+        for colour, least in lines.items():
+            near = np.abs(inside - np.array(to_rgb(colour))).max(axis=2) < COLOUR_TOLERANCE
+            spanned = near.any(axis=0).mean()
+            assert spanned >= least, (name, colour, spanned)
 
 
 @pytest.mark.xdist_group("report")

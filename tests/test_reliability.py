@@ -16,6 +16,10 @@ import pytest
 
 from ins_sim import cli
 from ins_sim.files import imu_log, tables
+from ins_sim.files.runs import StartPoint
+from ins_sim.flight.stationary import stationary
+from ins_sim.nav.earth import radii_m
+from ins_sim.nav.navigator import navigate
 
 ROOT = Path(__file__).resolve().parent.parent
 MEMORY_LIMIT_BYTES = 1 << 30
@@ -161,7 +165,9 @@ def test_a_truth_row_that_is_not_a_number_is_refused(rest, capsys, value, found)
     assert files_of(rest) == before
 
 
-def test_a_diverging_navigation_writes_nothing(rest, capsys):
+def test_a_baro_loop_too_fast_to_be_stable_is_refused_before_navigating(rest, capsys):
+    """A baro loop of 1 ms in 10 ms Euler steps would diverge; the flag's range
+    (nav.vertical.BARO_TIME_LIMITS_S) refuses it before anything is navigated."""
     before = files_of(rest)
     status, _, err = run_cli(
         capsys, "navigate", rest, "--vertical", "baro3", "--baro-time-s", "0.001"
@@ -169,6 +175,84 @@ def test_a_diverging_navigation_writes_nothing(rest, capsys):
     assert status == 2
     one_line(err, "--baro-time-s: 0.001 s is outside")
     assert files_of(rest) == before
+
+
+CENTRE = {"lat_deg": 55.7, "lon_deg": 37.6, "alt_m": 150.0, "align_s": 180.0, "nav_s": 170.0}
+"""Start, alignment and navigation time of the log that falls through the Earth's centre."""
+
+
+def log_through_the_centre():
+    """(ImuLog, first non-finite sample time in s) of a log the navigator cannot survive, every
+    number within what the reader takes: an ideal alignment of an aircraft at rest, level and
+    heading North (flight.stationary), then a specific force F straight down, F just below the
+    reader's bound of 50 g (imu_log.MAX_SPECIFIC_FORCE_MPS2), and the Earth rate.
+
+    The navigated aircraft falls: h = -(F + g) t^2 / 2 reaches -R_N, the Earth's centre, after
+    about 160 s at 49 km/s, where the transport rate V/(R + h) of eq. 3.6 is singular. F is
+    tuned by bisection, to the log's 1e-9 m/s^2, until a sample lands within micrometres of the
+    centre; there the explicit Euler step turns the velocity by Omega dt >> 1 rad, which
+    multiplies it, the next rate is larger still, and the state overflows to inf and NaN."""
+    position = (CENTRE["lat_deg"], CENTRE["lon_deg"], CENTRE["alt_m"])
+    start = StartPoint(*position)
+    at_rest, _ = stationary(*position, 0.0, 0.0, 0.0, CENTRE["align_s"] + CENTRE["nav_s"])
+    base = imu_log.as_written(at_rest)
+    n0 = round(CENTRE["align_s"] * 100.0)
+
+    def log_of(force_mps2):
+        f = base.f_mps2.copy()
+        f[n0:] = (0.0, 0.0, -force_mps2)
+        return imu_log.ImuLog(base.t_s, base.omega_dps, f)
+
+    def radius_m(force_mps2):
+        """R_N + h at each navigation sample, the distance to the centre along the normal."""
+        nav = navigate(log_of(force_mps2), start, CENTRE["align_s"]).frame
+        return radii_m(np.radians(nav["lat_deg"].to_numpy()))[1] + nav["alt_m"].to_numpy(), nav
+
+    def decimals(x):
+        return float(f"{x:.9f}")  # what the log's 9 decimals read back as
+
+    low = decimals(imu_log.MAX_SPECIFIC_FORCE_MPS2 - 0.33)
+    r, _ = radius_m(low)
+    k = int(np.flatnonzero(r < 0.0)[0]) - 1  # the last sample before the centre at F = low
+    high = low
+    while radius_m(high)[0][k] > 0.0:  # a stronger push reaches the centre by sample k
+        high = decimals(high + 0.01)
+        assert high <= imu_log.MAX_SPECIFIC_FORCE_MPS2, "no force within 50 g lands on it"
+    while True:
+        middle = decimals(0.5 * (low + high))
+        if middle in (low, high):
+            break
+        if radius_m(middle)[0][k] > 0.0:
+            low = middle
+        else:
+            high = middle
+    for force in (low, high):
+        _, nav = radius_m(force)
+        bad = ~np.isfinite(nav.to_numpy()).all(axis=1)
+        if bad.any():
+            return log_of(force), float(nav["t_s"].iloc[int(np.flatnonzero(bad)[0])])
+    raise AssertionError(f"a sample {radius_m(low)[0][k]:.3g} m from the centre did not diverge")
+
+
+def test_a_diverging_navigation_writes_nothing(tmp_path, capsys):
+    """A log within every bound of the reader whose navigation diverges to non-finite numbers
+    (log_through_the_centre): navigate refuses to write it (report/results.py's check of
+    the result), naming the log and the time, and the folder keeps only the log."""
+    log, diverged_s = log_through_the_centre()
+    assert np.abs(log.f_mps2).max() <= imu_log.MAX_SPECIFIC_FORCE_MPS2
+    assert np.abs(log.omega_dps).max() <= imu_log.MAX_RATE_DPS
+    folder = tmp_path / "centre"
+    folder.mkdir()
+    imu_log.write_log(folder / "imu.txt", log)
+    before = files_of(folder)
+    flags = [f"--{key.replace('_', '-')}={CENTRE[key]}" for key in list(CENTRE)[:4]]
+    status, out, err = run_cli(capsys, "navigate", folder / "imu.txt", *flags)
+    assert status == 2 and out == ""
+    assert err == (
+        f"ins_sim: {folder / 'imu.txt'}: the navigation diverged to non-finite values at "
+        f"t = {diverged_s:.2f} s; nothing written\n"
+    )
+    assert files_of(folder) == before
 
 
 def test_compare_refuses_a_truncated_nav_csv(rest, capsys):

@@ -85,23 +85,98 @@ def test_a_killed_navigate_leaves_no_half_set(hour_run, tmp_path, delay_s, capsy
     assert killed or delay_s > 0.0, "the writer finished before it could be killed"
 
 
+PAUSED_WRITER = """
+import sys, time
+from pathlib import Path
+from ins_sim.files import atomic
+
+marker, moment, argv = Path(sys.argv[1]), sys.argv[2], sys.argv[3:]
+
+
+def pause():
+    marker.write_text("writing")  # the test sees this, then kills the process
+    time.sleep(600)
+
+
+def in_hidden_folder(path):
+    return atomic.is_temporary(Path(path).parent)
+
+
+real_write_temporary, real_write_files = atomic._write_temporary, atomic.write_files
+
+
+def write_temporary(path, content):
+    written = real_write_temporary(path, content)
+    if moment == "after the first file" and in_hidden_folder(path):
+        pause()
+    return written
+
+
+def write_files(files, *args, **kwargs):
+    written = real_write_files(files, *args, **kwargs)
+    if moment == "before the rename" and any(in_hidden_folder(p) for p in files):
+        pause()
+    return written
+
+
+atomic._write_temporary, atomic.write_files = write_temporary, write_files
+from ins_sim import cli
+
+sys.exit(cli.main(argv))
+"""
+"""``python -m ins_sim`` with a pause, observable from outside, at a chosen moment of writing a
+run: after the first file is written into the hidden temporary folder, or after all of them,
+before the folder is renamed into place (files.atomic.directory)."""
+MOMENTS = ("after the first file", "before the rename")
+
+
+def kill_at(moment, args, cwd, timeout_s=120.0):
+    """Run ``python -m ins_sim ARGS`` in ``cwd``, pausing it at ``moment`` of writing its run;
+    SIGKILL it there. Fails unless it was killed at that moment."""
+    marker = cwd / "writing.marker"
+    process = subprocess.Popen(
+        [sys.executable, "-c", PAUSED_WRITER, str(marker), moment, *map(str, args)],
+        cwd=cwd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    deadline = time.monotonic() + timeout_s
+    while not marker.exists():
+        if process.poll() is not None or time.monotonic() > deadline:
+            process.kill()
+            _, err = process.communicate()
+            pytest.fail(f"the writer never reached {moment!r} (exit {process.returncode}): {err}")
+        time.sleep(0.01)
+    process.send_signal(signal.SIGKILL)
+    process.communicate()
+    assert process.returncode == -signal.SIGKILL
+
+
 @pytest.mark.xdist_group("takeoff")
-@pytest.mark.parametrize("delay_s", DELAYS_S[:1])
-def test_a_killed_fly_leaves_no_run_and_no_newest_leftover(tmp_path, delay_s, capsys):
-    runs_dir = tmp_path / "runs"
-    process = start(["fly", "takeoff", "--duration-s", "60"], tmp_path)
-    killed = kill_when_writing(process, runs_dir, delay_s)
-    if killed:
-        assert not (runs_dir / "takeoff").exists() or runs.is_run_dir(runs_dir / "takeoff")
-    capsys.readouterr()
+@pytest.mark.parametrize("moment", MOMENTS)
+def test_a_killed_fly_leaves_no_run_and_no_newest_leftover(tmp_path, moment, capsys):
+    """fly killed while it writes its run (deterministically: at a pause the test waits for)
+    leaves no runs/takeoff but its hidden temporary folder, the newest folder with an imu.txt
+    in runs/; navigate without a path takes the run written before it, and clears it."""
     os.chdir(tmp_path)
     try:
         assert cli.main(["stationary", "--out", "runs/rest", "--duration-s", "200"]) == 0
+        kill_at(moment, ["fly", "takeoff", "--duration-s", "60"], tmp_path)
+        runs_dir = tmp_path / "runs"
+        assert sorted(p.name for p in runs_dir.iterdir() if not atomic.is_temporary(p)) == ["rest"]
+        (leftover,) = [p for p in runs_dir.iterdir() if atomic.is_temporary(p)]
+        if moment == "before the rename":
+            assert sorted(p.name for p in leftover.iterdir()) == sorted(
+                ["imu.txt", "imu-tactical.txt", "truth.csv", "run.json"]
+            )
+            newest = (leftover / "imu.txt").stat().st_mtime_ns
+            assert newest > (runs_dir / "rest" / "imu.txt").stat().st_mtime_ns
+        capsys.readouterr()
         assert cli.main(["navigate"]) == 0
         assert "runs/rest/imu.txt" in capsys.readouterr().out
     finally:
         os.chdir(Path(__file__).parent)
-    assert not [p for p in runs_dir.iterdir() if atomic.is_temporary(p)]
+    assert sorted(p.name for p in runs_dir.iterdir()) == ["rest"]
 
 
 def _tmpfs_prefix(folder, size):

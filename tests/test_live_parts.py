@@ -187,11 +187,53 @@ def test_a_crash_ends_a_hand_flown_flight(last, message):
         pilot.step(state(**last), 221.0)
 
 
-def test_a_gentle_touchdown_is_no_crash():
-    pilot = HandPilot(C172P, RecordingFdm(), Controls, "test")
+LIMIT_SINK_FPS = 10.0
+"""The limit descent velocity at touchdown of light aeroplanes' landing gear, 10 ft/s
+(14 CFR 23.473(d)); a touchdown faster than that is a crash."""
+LANDING = Controls(elevator=-0.3, aileron=0.1, rudder=-0.2, throttle=0.05, brakes=0.7, flaps=1.0)
+
+
+def landed(sink_mps):
+    """A HandPilot after a second in the air and a touchdown sinking at ``sink_mps``, the
+    person holding LANDING from the touchdown on; (pilot, its flight model)."""
+    fdm = RecordingFdm()
+    held = [Controls()]
+    pilot = HandPilot(C172P, fdm, lambda: held[0], "test")
     for k in range(100):
         pilot.step(state(**FLYING), 220.0 + k * 0.01)
-    pilot.step(state(**dict(ROLLING, v_up_mps=-(CRASH_SINK_MPS - 0.5))), 221.0)
+    held[0] = LANDING
+    pilot.step(state(**dict(ROLLING, v_up_mps=-sink_mps)), 221.0)
+    return pilot, fdm
+
+
+@pytest.mark.parametrize("sink_fps", [5.0, 9.9])
+def test_a_gentle_touchdown_is_no_crash(sink_fps):
+    """Below the limit sink rate the touchdown is a landing: no FlightError, the person's
+    controls reach the flight model, the lift-off stays the one before, and the pilot knows
+    it is on the ground: rolling on, even with a jolt faster than the limit, is no new
+    touchdown, while taking off and touching down that fast again is."""
+    pilot, fdm = landed(sink_fps * FT_M)
+    assert fdm.last == dict(
+        elevator=-0.3, aileron=0.1, rudder=-0.2, throttle=0.05, brakes=0.7, flaps=1.0,
+        gear_down=True,
+    )  # fmt: skip
+    assert pilot.liftoff_s == 220.0 and pilot.phase_starts == [("hand-flown", 220.0)]
+    hard = dict(ROLLING, v_up_mps=-2.0 * LIMIT_SINK_FPS * FT_M)
+    for k in range(10):
+        pilot.step(state(**hard), 221.01 + k * 0.01)  # on the ground already: no touchdown
+    for k in range(100):
+        pilot.step(state(**FLYING), 222.0 + k * 0.01)
+    with pytest.raises(FlightError, match="touchdown sinking at 6.1 m/s"):
+        pilot.step(state(**hard), 223.0)
+
+
+@pytest.mark.parametrize("sink_fps", [10.1, 12.0])
+def test_a_touchdown_faster_than_the_gear_takes_is_a_crash(sink_fps):
+    """The twin of the gentle touchdown just above the limit sink rate: a crash, the time and
+    the sink rate named."""
+    with pytest.raises(FlightError, match=f"touchdown sinking at {sink_fps * FT_M:.1f} m/s"):
+        landed(sink_fps * FT_M)
+    assert LIMIT_SINK_FPS * FT_M == pytest.approx(CRASH_SINK_MPS, abs=0.01)
 
 
 def test_the_panel_shows_the_instruments_the_keys_and_the_pitch_warning():

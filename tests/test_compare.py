@@ -24,31 +24,9 @@ NAV_CSV_PRECISION = 1e-4
 pytestmark = pytest.mark.xdist_group("compare")
 
 
-def make_run(path, lat_deg=LAT_DEG, duration_s=DURATION_S):
-    assert (
-        cli.main(
-            [
-                "stationary",
-                "--out",
-                str(path),
-                "--lat-deg",
-                str(lat_deg),
-                "--alt-m",
-                str(ALT_M),
-                "--duration-s",
-                str(duration_s),
-                "--align-s",
-                str(ALIGN_S),
-            ]
-        )
-        == 0
-    )
-    return path
-
-
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    path = make_run(tmp_path_factory.mktemp("flight") / "rest")
+def run(tmp_path_factory, make_run):
+    path = make_run(tmp_path_factory.mktemp("flight") / "rest", alt_m=ALT_M, duration_s=DURATION_S)
     assert cli.main(["navigate", str(path), "--no-report"]) == 0
     assert (
         cli.main(
@@ -236,15 +214,15 @@ def refused(args, capsys, out):
     return err
 
 
-def test_a_flight_elsewhere_is_refused(run, tmp_path, capsys):
-    other = make_run(tmp_path / "south", lat_deg=45.0)
+def test_a_flight_elsewhere_is_refused(run, tmp_path, capsys, make_run):
+    other = make_run(tmp_path / "south", lat_deg=45.0, alt_m=ALT_M, duration_s=DURATION_S)
     assert cli.main(["navigate", str(other), "--no-report"]) == 0
     err = refused([run, other], capsys, tmp_path / "cmp")
     assert "different flights" in err and "start" in err and "45.0" in err
 
 
-def test_a_different_truth_is_refused_without_run_json(run, tmp_path, capsys):
-    other = make_run(tmp_path / "longer", duration_s=DURATION_S + 10.0)
+def test_a_different_truth_is_refused_without_run_json(run, tmp_path, capsys, make_run):
+    other = make_run(tmp_path / "longer", duration_s=DURATION_S + 10.0, alt_m=ALT_M)
     assert cli.main(["navigate", str(other), "--no-report"]) == 0
     (other / "run.json").unlink()
     err = refused([run, other], capsys, tmp_path / "cmp")

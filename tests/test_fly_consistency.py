@@ -81,6 +81,7 @@ def _angle_rad(A, B):
     return Rotation.from_matrix(A @ np.swapaxes(B, -1, -2)).magnitude()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", FLIGHTS)
 def test_attitude_from_gyros_tracks_truth(name):
     log, lat, alt, v, L_true, dt = _truth_arrays(name)

@@ -69,6 +69,7 @@ def _completed_phases(result, truth):
     return [p for p in result.scenario.phases if p.name in done]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_scenario_flies_and_writes_its_run(name):
     result, truth, log, settings = _run(name)

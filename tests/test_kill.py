@@ -60,6 +60,7 @@ def hour_run(tmp_path_factory):
     return run
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("delay_s", DELAYS_S)
 def test_a_killed_navigate_leaves_no_half_set(hour_run, tmp_path, delay_s, capsys):
     run = tmp_path / "rest"

@@ -104,6 +104,7 @@ def _check_pacing(times, every, speed):
     assert times[-1] - times[0] <= 2.0 * due_s[-1] + 2.0
 
 
+@pytest.mark.slow
 @GROUP
 def test_fly_streams_the_flight_to_flightgear_and_writes_the_same_run(tmp_path, capsys):
     port = free_port_pair()
@@ -208,6 +209,7 @@ def _check_hand_flown(run_dir, pilot):
     assert (run_dir / "truth.csv").read_bytes() == direct_takeoff()[1]
 
 
+@pytest.mark.slow
 @GROUP
 def test_flying_from_a_fake_flightgear_cockpit(tmp_path):
     """Take-off controls sent from the start: held during the alignment, flown after it."""
@@ -272,6 +274,7 @@ def _wait_for(session, text, timeout_s):
     raise AssertionError(f"{text!r} never shown; the screen:\n{_screen(session)}")
 
 
+@pytest.mark.slow
 @GROUP
 @pytest.mark.skipif(
     shutil.which("tmux") is None, reason="tmux is not installed (.ci/run installs it)"

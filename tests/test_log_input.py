@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from synth import stationary
 
-from ins_sim import cli
 from ins_sim.exceptions import InputError
 from ins_sim.files import imu_log, tables
 
@@ -40,7 +39,10 @@ def test_write_then_read_keeps_every_digit_written(tmp_path):
     assert first[0] == "0.0000" and first[1][0] in "+-" and first[4][0] in "+-"
 
 
-def make_run(tmp_path, lines=None, lat_deg=55.7, align_s=180.0, duration_s=200.0):
+def independent_run(tmp_path, lines=None, lat_deg=55.7, align_s=180.0, duration_s=200.0):
+    """A run directory of a log made by the tests' own formulas (synth.stationary, independent
+    of the package's), with a minimal run.json and no truth; imu.txt's lines {number: text}
+    replaced."""
     log, _ = stationary(lat_deg, 150.0, -30.0, 0.45, 0.0, duration_s)
     run = tmp_path / "run"
     run.mkdir()
@@ -60,12 +62,6 @@ def make_run(tmp_path, lines=None, lat_deg=55.7, align_s=180.0, duration_s=200.0
         )
     )
     return run
-
-
-def run_cli(capsys, *argv):
-    status = cli.main([str(a) for a in argv])
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 GOOD = "3.0000\t+0.001\t+0.002\t+0.003\t+0.0\t+0.0\t+9.81"
@@ -91,9 +87,9 @@ GOOD = "3.0000\t+0.001\t+0.002\t+0.003\t+0.0\t+0.0\t+9.81"
         ),
     ],
 )
-def test_malformed_lines_are_named(tmp_path, capsys, line, expected):
-    run = make_run(tmp_path, {302: line})  # the sample at t = 3.00 s
-    status, _out, err = run_cli(capsys, "navigate", run)
+def test_malformed_lines_are_named(tmp_path, capsys, line, expected, run_cli):
+    run = independent_run(tmp_path, {302: line})  # the sample at t = 3.00 s
+    status, _out, err = run_cli("navigate", run)
     assert status == 2
     assert expected in err and err.count("\n") == 1
     assert not (run / "nav.csv").exists()
@@ -106,9 +102,9 @@ def test_malformed_lines_are_named(tmp_path, capsys, line, expected):
         ({"lat_deg": 89.95}, "run.json: key start.lat_deg: 89.95 deg is outside [-89.9, 89.9] deg"),
     ],
 )
-def test_impossible_runs_are_refused(tmp_path, capsys, edit, expected):
-    run = make_run(tmp_path, **edit)
-    status, _, err = run_cli(capsys, "navigate", run)
+def test_impossible_runs_are_refused(tmp_path, capsys, edit, expected, run_cli):
+    run = independent_run(tmp_path, **edit)
+    status, _, err = run_cli("navigate", run)
     assert status == 2 and expected in err
     assert not (run / "nav.csv").exists()
 
@@ -120,35 +116,34 @@ def rewrite(run, change):
     imu_log.write_log(run / "imu.txt", imu_log.ImuLog(log.t_s, omega, f))
 
 
-def test_moving_during_alignment_is_refused(tmp_path, capsys):
-    run = make_run(tmp_path)
+def test_moving_during_alignment_is_refused(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
 
     def taxi(omega, f):
         f[6000:6500, 1] += 1.5  # brakes off for 5 s: 1.5 m/s^2 forward
 
     rewrite(run, taxi)
-    status, _, err = run_cli(capsys, "navigate", run)
+    status, _, err = run_cli("navigate", run)
     assert status == 2 and "alignment interval (first 180 s): the aircraft accelerates" in err
 
 
-def test_rates_in_rad_per_s_are_recognised(tmp_path, capsys):
-    run = make_run(tmp_path)
+def test_rates_in_rad_per_s_are_recognised(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
 
     def to_radps(omega, f):
         omega *= math.pi / 180.0
 
     rewrite(run, to_radps)
-    status, _, err = run_cli(capsys, "navigate", run)
+    status, _, err = run_cli("navigate", run)
     assert status == 2 and "rad/s instead of deg/s" in err
 
 
-def test_bare_log_needs_the_start_point(tmp_path, capsys):
-    run = make_run(tmp_path)
+def test_bare_log_needs_the_start_point(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
     (run / "run.json").unlink()
-    status, _, err = run_cli(capsys, "navigate", run / "imu.txt")
+    status, _, err = run_cli("navigate", run / "imu.txt")
     assert status == 2 and "give the start point with --lat-deg" in err
     status, out, _ = run_cli(
-        capsys,
         "navigate",
         run / "imu.txt",
         "--lat-deg",
@@ -164,10 +159,10 @@ def test_bare_log_needs_the_start_point(tmp_path, capsys):
     assert (run / "nav.csv").exists()
 
 
-def test_broken_run_json_is_named(tmp_path, capsys):
-    run = make_run(tmp_path)
+def test_broken_run_json_is_named(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
     (run / "run.json").write_text('{"start": {"lat_deg": "north"}}')
-    status, _, err = run_cli(capsys, "navigate", run)
+    status, _, err = run_cli("navigate", run)
     assert status == 2 and "run.json: key start.lat_deg should be a number" in err
 
 
@@ -179,9 +174,9 @@ def test_missing_file_and_empty_log(tmp_path):
         imu_log.read_log(tmp_path / "empty.txt")
 
 
-def test_navigate_writes_nav_csv_and_is_deterministic(tmp_path, capsys):
-    run = make_run(tmp_path)
-    status, out, _ = run_cli(capsys, "navigate", run)
+def test_navigate_writes_nav_csv_and_is_deterministic(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
+    status, out, _ = run_cli("navigate", run)
     assert status == 0
     first = (run / "nav.csv").read_bytes()
     frame = tables.read_csv(run / "nav.csv")
@@ -189,7 +184,7 @@ def test_navigate_writes_nav_csv_and_is_deterministic(tmp_path, capsys):
     assert frame["t_s"].iloc[0] == pytest.approx(180.0)
     assert "alignment's own latitude estimate, from the sensors alone" in out
     assert "the given one): 55.70000 deg, given 55.70000 deg" in out
-    run_cli(capsys, "navigate", run)
+    run_cli("navigate", run)
     assert (run / "nav.csv").read_bytes() == first
 
 
@@ -201,62 +196,59 @@ def test_navigate_writes_nav_csv_and_is_deterministic(tmp_path, capsys):
         (["--out", "/proc/no/such/place"], "ins_sim: /proc/no: No such file or directory"),
     ],
 )
-def test_impossible_flags_are_refused_in_one_line(tmp_path, capsys, flags, expected):
-    run = make_run(tmp_path)
-    status, _, err = run_cli(capsys, "navigate", run, *flags)
+def test_impossible_flags_are_refused_in_one_line(tmp_path, capsys, flags, expected, run_cli):
+    run = independent_run(tmp_path)
+    status, _, err = run_cli("navigate", run, *flags)
     assert status == 2 and expected in err and err.count("\n") == 1
 
 
-def test_bad_rate_in_run_json_is_named(tmp_path, capsys):
-    run = make_run(tmp_path)
+def test_bad_rate_in_run_json_is_named(tmp_path, capsys, run_cli):
+    run = independent_run(tmp_path)
     settings = json.loads((run / "run.json").read_text())
     settings["imu"]["rate_hz"] = 0
     (run / "run.json").write_text(json.dumps(settings))
-    status, _, err = run_cli(capsys, "navigate", run)
+    status, _, err = run_cli("navigate", run)
     assert status == 2 and "key imu.rate_hz should be a positive rate in Hz" in err
 
 
-def test_files_are_readable_as_the_umask_says(tmp_path, capsys):
+def test_files_are_readable_as_the_umask_says(tmp_path, capsys, run_cli):
     import os
     import stat
 
-    run = make_run(tmp_path)
+    run = independent_run(tmp_path)
     old = os.umask(0o022)
     try:
-        assert run_cli(capsys, "navigate", run, "--no-report")[0] == 0
-        assert (
-            run_cli(capsys, "stationary", "--out", tmp_path / "still", "--duration-s", 200)[0] == 0
-        )
+        assert run_cli("navigate", run, "--no-report")[0] == 0
+        assert run_cli("stationary", "--out", tmp_path / "still", "--duration-s", 200)[0] == 0
     finally:
         os.umask(old)
     assert stat.S_IMODE((run / "nav.csv").stat().st_mode) == 0o644
     assert stat.S_IMODE((tmp_path / "still").stat().st_mode) == 0o755
 
 
-def test_a_run_never_replaces_a_folder_that_is_not_a_run(tmp_path, capsys):
+def test_a_run_never_replaces_a_folder_that_is_not_a_run(tmp_path, capsys, run_cli):
     keep = tmp_path / "thesis"
     keep.mkdir()
     (keep / "chapter1.tex").write_text("precious")
-    status, _, err = run_cli(capsys, "stationary", "--out", keep, "--duration-s", 200)
+    status, _, err = run_cli("stationary", "--out", keep, "--duration-s", 200)
     assert status == 2 and "exists and is not a run directory" in err
     assert (keep / "chapter1.tex").read_text() == "precious"
     run = tmp_path / "again"
-    assert run_cli(capsys, "stationary", "--out", run, "--duration-s", 200)[0] == 0
-    assert (
-        run_cli(capsys, "stationary", "--out", run, "--duration-s", 300)[0] == 0
-    )  # a run may be replaced
+    assert run_cli("stationary", "--out", run, "--duration-s", 200)[0] == 0
+    assert run_cli("stationary", "--out", run, "--duration-s", 300)[0] == 0  # a run may be replaced
     assert len(imu_log.read_log(run / "imu.txt")) == 30000
 
 
-def test_study_refuses_a_run_it_does_not_use(tmp_path, capsys):
-    status, _, err = run_cli(capsys, "study", "alignment", tmp_path)
+def test_study_refuses_a_run_it_does_not_use(tmp_path, capsys, run_cli):
+    status, _, err = run_cli("study", "alignment", tmp_path)
     assert status == 2 and "study alignment works at rest and takes no run" in err
-    run = make_run(tmp_path)
+    run = independent_run(tmp_path)
     (run / "truth.csv").unlink(missing_ok=True)
-    status, _, err = run_cli(capsys, "study", "position", run, "--out", tmp_path / "out")
+    status, _, err = run_cli("study", "position", run, "--out", tmp_path / "out")
     assert status == 2 and "needs truth.csv" in err
 
 
+@pytest.mark.slow
 def test_two_processes_write_the_same_bytes(tmp_path):
     """Determinism across processes (compiled code loaded from numba's cache or compiled anew):
     the same run navigated twice gives identical files, report included."""

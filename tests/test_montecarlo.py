@@ -116,6 +116,7 @@ def stop(procs):
             p.wait()
 
 
+@pytest.mark.slow
 def test_same_bytes_on_one_worker_two_and_a_real_scheduler(tmp_path, client):
     """--workers 1 on the command line, the module's local cluster of two workers (what
     --workers 2 starts), and a real scheduler with two workers: the same files."""
@@ -157,6 +158,7 @@ def test_same_bytes_on_one_worker_two_and_a_real_scheduler(tmp_path, client):
 NAV_S = 300.0
 
 
+@pytest.mark.slow
 def test_white_noise_alone_at_rest_against_the_closed_forms(tmp_path, client):
     """At the equator, level, heading North: the North accelerometer's white noise drives only
     the North channel and the North gyro's only the East one (no Coriolis coupling at the

@@ -22,6 +22,7 @@ N_RUNS = 200
 BOUND = 3.0 / math.sqrt(2.0 * (N_RUNS - 1))
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("cruise-1h")
 def test_covariance_model_matches_the_monte_carlo_in_flight(tmp_path):
     _, run_dir = flown("cruise-1h")

@@ -11,6 +11,7 @@ from nbclient import NotebookClient
 NOTEBOOK = Path(__file__).resolve().parent.parent / "examples" / "first_flight.ipynb"
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("takeoff")
 def test_the_first_flight_notebook_runs(tmp_path):
     nb = nbformat.read(NOTEBOOK, as_version=4)

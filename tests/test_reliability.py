@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ins_sim import cli
 from ins_sim.files import imu_log, tables
 from ins_sim.flight.stationary import stationary
 from ins_sim.nav.config import NavigatorConfig
@@ -26,12 +25,6 @@ ROOT = Path(__file__).resolve().parent.parent
 MEMORY_LIMIT_BYTES = 1 << 30
 """Address space a reader gets in the bounded-read tests: 1 GiB (numba and pandas need
 about 600 MB of it just to load)."""
-
-
-def run_cli(capsys, *argv):
-    status = cli.main([str(a) for a in argv])
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 def files_of(folder):
@@ -66,16 +59,17 @@ def in_subprocess(args, cwd, seconds=60, memory_bytes=MEMORY_LIMIT_BYTES):
 
 
 @pytest.fixture()
-def rest(tmp_path, capsys):
+def rest(tmp_path, capsys, run_cli):
     """A stationary run of 200 s (180 s of alignment), written by the stationary command."""
     run = tmp_path / "rest"
-    assert run_cli(capsys, "stationary", "--out", run, "--duration-s", "200")[0] == 0
+    assert run_cli("stationary", "--out", run, "--duration-s", "200")[0] == 0
     return run
 
 
 # 1. Unbounded reads
 
 
+@pytest.mark.slow
 def test_a_huge_file_without_newline_is_refused_at_once(tmp_path):
     huge = tmp_path / "x.txt"
     with open(huge, "wb") as f:
@@ -90,12 +84,12 @@ def test_a_huge_file_without_newline_is_refused_at_once(tmp_path):
     assert files_of(tmp_path) == ["x.txt"]
 
 
-def test_a_long_line_is_refused_with_its_number(tmp_path, rest, capsys):
+def test_a_long_line_is_refused_with_its_number(tmp_path, rest, capsys, run_cli):
     lines = (rest / "imu.txt").read_text().splitlines()
     lines[5] = lines[5] + "\t" + "1" * 600
     (rest / "imu.txt").write_text("\n".join(lines) + "\n")
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, "imu.txt:6: line longer than 512 bytes")
     assert files_of(rest) == before
@@ -115,12 +109,12 @@ def test_a_yaml_alias_bomb_is_refused_fast(tmp_path):
     assert files_of(tmp_path) == ["bomb.yaml"]
 
 
-def test_a_huge_json_is_refused(rest, capsys):
+def test_a_huge_json_is_refused(rest, capsys, run_cli):
     settings = json.loads((rest / "run.json").read_text())
     settings["padding"] = "x" * (2 << 20)
     (rest / "run.json").write_text(json.dumps(settings))
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, "run.json: larger than 1048576 bytes")
     assert files_of(rest) == before
@@ -129,22 +123,22 @@ def test_a_huge_json_is_refused(rest, capsys):
 # 2. Results that are not numbers
 
 
-def test_an_alignment_without_samples_is_refused(rest, capsys):
+def test_an_alignment_without_samples_is_refused(rest, capsys, run_cli):
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest, "--align-s", "0.004")
+    status, _, err = run_cli("navigate", rest, "--align-s", "0.004")
     assert status == 2
     one_line(err, "--align-s: 0.004 s is outside [1, 8.64e+06] s")
     assert files_of(rest) == before
 
 
-def test_a_sample_beyond_any_imu_is_refused_with_its_line(rest, capsys):
+def test_a_sample_beyond_any_imu_is_refused_with_its_line(rest, capsys, run_cli):
     lines = (rest / "imu.txt").read_text().splitlines()
     fields = lines[18_500].split("\t")
     fields[6] = "+1e300"
     lines[18_500] = "\t".join(fields)
     (rest / "imu.txt").write_text("\n".join(lines) + "\n")
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(
         err, "imu.txt:18501: specific force 1e+300 m/s^2 on axis z3 is beyond what an IMU reads"
@@ -153,26 +147,24 @@ def test_a_sample_beyond_any_imu_is_refused_with_its_line(rest, capsys):
 
 
 @pytest.mark.parametrize("value, found", [("nan", "missing"), ("1e300", "1e+300")])
-def test_a_truth_row_that_is_not_a_number_is_refused(rest, capsys, value, found):
+def test_a_truth_row_that_is_not_a_number_is_refused(rest, capsys, value, found, run_cli):
     lines = (rest / "truth.csv").read_text().splitlines()
     fields = lines[19_000].split(",")
     fields[3] = value
     lines[19_000] = ",".join(fields)
     (rest / "truth.csv").write_text("\n".join(lines) + "\n")
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, f"truth.csv:19001: column alt_m is {found}; expected a finite number")
     assert files_of(rest) == before
 
 
-def test_a_baro_loop_too_fast_to_be_stable_is_refused_before_navigating(rest, capsys):
+def test_a_baro_loop_too_fast_to_be_stable_is_refused_before_navigating(rest, capsys, run_cli):
     """A baro loop of 1 ms in 10 ms Euler steps would diverge; the flag's range
     (nav.vertical.BARO_TIME_LIMITS_S) refuses it before anything is navigated."""
     before = files_of(rest)
-    status, _, err = run_cli(
-        capsys, "navigate", rest, "--vertical", "baro3", "--baro-time-s", "0.001"
-    )
+    status, _, err = run_cli("navigate", rest, "--vertical", "baro3", "--baro-time-s", "0.001")
     assert status == 2
     one_line(err, "--baro-time-s: 0.001 s is outside")
     assert files_of(rest) == before
@@ -235,7 +227,7 @@ def log_through_the_centre():
     raise AssertionError(f"a sample {radius_m(low)[0][k]:.3g} m from the centre did not diverge")
 
 
-def test_a_diverging_navigation_writes_nothing(tmp_path, capsys):
+def test_a_diverging_navigation_writes_nothing(tmp_path, capsys, run_cli):
     """A log within every bound of the reader whose navigation diverges to non-finite numbers
     (log_through_the_centre): navigate refuses to write it (app/navigate.py's check of
     the result), naming the log and the time, and the folder keeps only the log."""
@@ -247,7 +239,7 @@ def test_a_diverging_navigation_writes_nothing(tmp_path, capsys):
     imu_log.write_log(folder / "imu.txt", log)
     before = files_of(folder)
     flags = [f"--{key.replace('_', '-')}={CENTRE[key]}" for key in list(CENTRE)[:4]]
-    status, out, err = run_cli(capsys, "navigate", folder / "imu.txt", *flags)
+    status, out, err = run_cli("navigate", folder / "imu.txt", *flags)
     assert status == 2 and out == ""
     assert err == (
         f"ins_sim: {folder / 'imu.txt'}: the navigation diverged to non-finite values at "
@@ -256,12 +248,12 @@ def test_a_diverging_navigation_writes_nothing(tmp_path, capsys):
     assert files_of(folder) == before
 
 
-def test_compare_refuses_a_truncated_nav_csv(rest, capsys):
-    assert run_cli(capsys, "navigate", rest)[0] == 0
-    assert run_cli(capsys, "navigate", rest, "--gravity", "somigliana", "--name", "somi")[0] == 0
+def test_compare_refuses_a_truncated_nav_csv(rest, capsys, run_cli):
+    assert run_cli("navigate", rest)[0] == 0
+    assert run_cli("navigate", rest, "--gravity", "somigliana", "--name", "somi")[0] == 0
     nav = rest / "nav-somi.csv"
     nav.write_bytes(nav.read_bytes()[:-30])
-    status, _, err = run_cli(capsys, "compare", rest, nav)
+    status, _, err = run_cli("compare", rest, nav)
     assert status == 2
     one_line(err, "nav-somi.csv", "does not match its manifest")
     assert not (rest / "compare").exists()
@@ -270,27 +262,24 @@ def test_compare_refuses_a_truncated_nav_csv(rest, capsys):
 # 3. A result set is one unit
 
 
-def test_a_result_name_too_long_writes_nothing(rest, capsys):
+def test_a_result_name_too_long_writes_nothing(rest, capsys, run_cli):
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest, "--name", "n" * 236)
+    status, _, err = run_cli("navigate", rest, "--name", "n" * 236)
     assert status == 2
     one_line(err, "--name: result name", "at most 64 characters")
     assert files_of(rest) == before
 
 
-def test_a_set_replaced_halfway_is_not_taken_for_a_result(rest, capsys, tmp_path):
+def test_a_set_replaced_halfway_is_not_taken_for_a_result(rest, capsys, tmp_path, run_cli):
     """What a SIGKILL between two renames would leave: one run's nav.csv beside another's
     errors.csv and summary.json. The manifest, written last, tells them apart."""
-    assert run_cli(capsys, "navigate", rest)[0] == 0
+    assert run_cli("navigate", rest)[0] == 0
     other = tmp_path / "other"
-    assert (
-        run_cli(capsys, "stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0]
-        == 0
-    )
-    assert run_cli(capsys, "navigate", other)[0] == 0
+    assert run_cli("stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0] == 0
+    assert run_cli("navigate", other)[0] == 0
     shutil.copy(other / "nav.csv", rest / "nav.csv")
-    assert run_cli(capsys, "navigate", rest, "--name", "b")[0] == 0
-    status, _, err = run_cli(capsys, "compare", rest, rest / "nav-b.csv")
+    assert run_cli("navigate", rest, "--name", "b")[0] == 0
+    status, _, err = run_cli("compare", rest, rest / "nav-b.csv")
     assert status == 2
     one_line(err, f"{rest / 'nav.csv'}", "does not match its manifest")
 
@@ -299,24 +288,22 @@ def test_a_set_replaced_halfway_is_not_taken_for_a_result(rest, capsys, tmp_path
 
 
 @pytest.fixture()
-def flown_run(tmp_path, capsys):
+def flown_run(tmp_path, capsys, run_cli):
     """A 20 s take-off with a second, named result and a comparison beside its first result."""
     run = tmp_path / "takeoff"
-    assert run_cli(capsys, "fly", "takeoff", "--duration-s", "20", "--out", run)[0] == 0
-    assert run_cli(capsys, "navigate", run, "--gravity", "jsbsim")[0] == 0
-    assert (
-        run_cli(capsys, "navigate", run, "--imu", "imu-tactical.txt", "--name", "tactical")[0] == 0
-    )
-    assert run_cli(capsys, "compare", run, run / "nav-tactical.csv")[0] == 0
+    assert run_cli("fly", "takeoff", "--duration-s", "20", "--out", run)[0] == 0
+    assert run_cli("navigate", run, "--gravity", "jsbsim")[0] == 0
+    assert run_cli("navigate", run, "--imu", "imu-tactical.txt", "--name", "tactical")[0] == 0
+    assert run_cli("compare", run, run / "nav-tactical.csv")[0] == 0
     return run
 
 
 @pytest.mark.xdist_group("takeoff")
-def test_flying_the_same_flight_again_keeps_its_results(flown_run, capsys):
+def test_flying_the_same_flight_again_keeps_its_results(flown_run, capsys, run_cli):
     before = {
         p: (flown_run / p).read_bytes() for p in files_of(flown_run) if (flown_run / p).is_file()
     }
-    status, out, _ = run_cli(capsys, "fly", "takeoff", "--duration-s", "20", "--out", flown_run)
+    status, out, _ = run_cli("fly", "takeoff", "--duration-s", "20", "--out", flown_run)
     assert status == 0 and "kept" in out
     assert {
         p: (flown_run / p).read_bytes() for p in files_of(flown_run) if (flown_run / p).is_file()
@@ -324,67 +311,59 @@ def test_flying_the_same_flight_again_keeps_its_results(flown_run, capsys):
 
 
 @pytest.mark.xdist_group("takeoff")
-def test_flying_another_flight_over_results_asks_for_force(flown_run, capsys):
+def test_flying_another_flight_over_results_asks_for_force(flown_run, capsys, run_cli):
     before = files_of(flown_run)
-    status, _, err = run_cli(capsys, "fly", "takeoff", "--duration-s", "21", "--out", flown_run)
+    status, _, err = run_cli("fly", "takeoff", "--duration-s", "21", "--out", flown_run)
     assert status == 2
     one_line(err, "holds results made from its flight", "nav-tactical.csv", "--force")
     assert files_of(flown_run) == before
-    status, _, _ = run_cli(
-        capsys, "fly", "takeoff", "--duration-s", "21", "--out", flown_run, "--force"
-    )
+    status, _, _ = run_cli("fly", "takeoff", "--duration-s", "21", "--out", flown_run, "--force")
     assert status == 0
     assert files_of(flown_run) == ["imu-tactical.txt", "imu.txt", "run.json", "truth.csv"]
 
 
-def test_navigate_out_into_another_flights_run_is_refused(rest, tmp_path, capsys):
+def test_navigate_out_into_another_flights_run_is_refused(rest, tmp_path, capsys, run_cli):
     other = tmp_path / "other"
-    assert (
-        run_cli(capsys, "stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0]
-        == 0
-    )
-    assert run_cli(capsys, "navigate", other)[0] == 0
+    assert run_cli("stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0] == 0
+    assert run_cli("navigate", other)[0] == 0
     before = {p: (other / p).read_bytes() for p in files_of(other)}
-    status, _, err = run_cli(capsys, "navigate", rest, "--out", other)
+    status, _, err = run_cli("navigate", rest, "--out", other)
     assert status == 2
     one_line(err, f"{other}", "belongs to another flight")
     assert {p: (other / p).read_bytes() for p in files_of(other)} == before
 
 
-def test_a_log_of_another_flight_is_refused(rest, tmp_path, capsys):
+def test_a_log_of_another_flight_is_refused(rest, tmp_path, capsys, run_cli):
     other = tmp_path / "other"
-    assert (
-        run_cli(capsys, "stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0]
-        == 0
-    )
+    assert run_cli("stationary", "--out", other, "--duration-s", "200", "--alt-m", "300")[0] == 0
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest, "--imu", other / "imu.txt")
+    status, _, err = run_cli("navigate", rest, "--imu", other / "imu.txt")
     assert status == 2
     one_line(err, "imu.txt", "is not a log of this run's flight")
     assert files_of(rest) == before
 
 
-def test_truth_of_another_start_is_refused(rest, capsys):
+def test_truth_of_another_start_is_refused(rest, capsys, run_cli):
     settings = json.loads((rest / "run.json").read_text())
     settings["start"]["lat_deg"] = 55.8
     (rest / "run.json").write_text(json.dumps(settings))
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, "truth.csv", "starts at lat 55.7", "run.json")
     assert files_of(rest) == before
 
 
 @pytest.mark.xdist_group("takeoff")
-def test_truth_shifted_by_a_whole_sample_is_noticed(tmp_path, capsys):
+def test_truth_shifted_by_a_whole_sample_is_noticed(tmp_path, capsys, run_cli):
     run = tmp_path / "takeoff"
-    assert run_cli(capsys, "fly", "takeoff", "--duration-s", "20", "--out", run)[0] == 0
+    assert run_cli("fly", "takeoff", "--duration-s", "20", "--out", run)[0] == 0
     truth = tables.read_csv(run / "truth.csv")
     columns = [c for c in truth.columns if c != "t_s"]
     truth.loc[1:, columns] = truth[columns].iloc[:-1].to_numpy()
     tables.write_csv(run / "truth.csv", truth)
     before = files_of(run)
-    status, _, err = run_cli(capsys, "navigate", run)
+    status, _, err = run_cli("navigate", run)
     assert status == 2
     one_line(err, "truth.csv", "1 sample", "against the log")
     assert files_of(run) == before
@@ -393,13 +372,13 @@ def test_truth_shifted_by_a_whole_sample_is_noticed(tmp_path, capsys):
 # 5. Leftovers of killed writers
 
 
-def test_the_newest_run_is_never_a_killed_writers_leftover(tmp_path, capsys, monkeypatch):
+def test_the_newest_run_is_never_a_killed_writers_leftover(tmp_path, capsys, monkeypatch, run_cli):
     monkeypatch.chdir(tmp_path)
-    assert run_cli(capsys, "stationary", "--out", "runs/rest", "--duration-s", "200")[0] == 0
+    assert run_cli("stationary", "--out", "runs/rest", "--duration-s", "200")[0] == 0
     dead = tmp_path / "runs" / ".rest.999999999.abcd.ins_sim-tmp"
     dead.mkdir()
     shutil.copy(tmp_path / "runs" / "rest" / "imu.txt", dead / "imu.txt")
-    status, out, _ = run_cli(capsys, "navigate")
+    status, out, _ = run_cli("navigate")
     assert status == 0 and "runs/rest/imu.txt" in out
     assert not dead.exists()
 
@@ -418,18 +397,18 @@ def test_the_newest_run_is_never_a_killed_writers_leftover(tmp_path, capsys, mon
         (["--theta-deg", "91"], "--theta-deg: 91 deg is outside [-90, 90] deg"),
     ],
 )
-def test_stationary_checks_its_flags(tmp_path, capsys, flags, words):
-    status, _, err = run_cli(capsys, "stationary", "--out", tmp_path / "run", *flags)
+def test_stationary_checks_its_flags(tmp_path, capsys, flags, words, run_cli):
+    status, _, err = run_cli("stationary", "--out", tmp_path / "run", *flags)
     assert status == 2
     one_line(err, words)
     assert files_of(tmp_path) == []
 
 
-def test_a_range_error_of_run_json_names_run_json(rest, capsys):
+def test_a_range_error_of_run_json_names_run_json(rest, capsys, run_cli):
     settings = json.loads((rest / "run.json").read_text())
     settings["start"]["lat_deg"] = 95.0
     (rest / "run.json").write_text(json.dumps(settings))
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, "run.json: key start.lat_deg: 95 deg is outside [-89.9, 89.9] deg")
 
@@ -447,18 +426,18 @@ def test_a_bom_without_a_header_keeps_the_first_sample(tmp_path, rest):
     "field, shown",
     [("1_0", "'1_0'"), ("\u0661\u0662", "'١٢'"), ("+1.0\u00a0+2.0", "'+1.0\\xa0+2.0'")],
 )
-def test_odd_numbers_are_named_with_their_line(rest, capsys, field, shown):
+def test_odd_numbers_are_named_with_their_line(rest, capsys, field, shown, run_cli):
     lines = (rest / "imu.txt").read_text().splitlines()
     fields = lines[100].split("\t")
     fields[2] = field
     lines[100] = "\t".join(fields)
     (rest / "imu.txt").write_text("\n".join(lines) + "\n")
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     assert "imu.txt:101:" in err and err.count("\n") == 1
 
 
-def test_a_duplicated_yaml_key_is_refused(tmp_path, capsys):
+def test_a_duplicated_yaml_key_is_refused(tmp_path, capsys, run_cli):
     text = (
         (ROOT / "scenarios" / "takeoff.yaml")
         .read_text()
@@ -466,54 +445,55 @@ def test_a_duplicated_yaml_key_is_refused(tmp_path, capsys):
     )
     path = tmp_path / "twice.yaml"
     path.write_text(text)
-    status, _, err = run_cli(capsys, "fly", path, "--out", tmp_path / "run")
+    status, _, err = run_cli("fly", path, "--out", tmp_path / "run")
     assert status == 2
     one_line(err, "twice.yaml:", "key 'settle_s' is given twice")
     assert files_of(tmp_path) == ["twice.yaml"]
 
 
-def test_an_empty_sensor_error_name_is_refused(rest, capsys):
+def test_an_empty_sensor_error_name_is_refused(rest, capsys, run_cli):
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "corrupt", rest, "--preset", "tactical", "--name", "")
+    status, _, err = run_cli("corrupt", rest, "--preset", "tactical", "--name", "")
     assert status == 2
     one_line(err, "--name: sensor-error name '' may hold only letters")
     assert files_of(rest) == before
 
 
 @pytest.mark.parametrize("value", ["1_0,0,0", "\u0661,0,0"])
-def test_a_flags_numbers_are_ascii_decimals_as_in_a_log(rest, capsys, value):
+def test_a_flags_numbers_are_ascii_decimals_as_in_a_log(rest, capsys, value, run_cli):
     """float() reads "1_0" as 10 and Arabic-Indic digits as numbers; a log's reader refuses
     both (bounded.NUMBER), and so do the flags."""
     before = files_of(rest)
-    status, _, err = run_cli(capsys, "corrupt", rest, "--gyro-bias-dph", value, "--name", "b")
+    status, _, err = run_cli("corrupt", rest, "--gyro-bias-dph", value, "--name", "b")
     assert status == 2
     one_line(err, "--gyro-bias-dph: expected numbers separated by commas")
     assert files_of(rest) == before
 
 
-def test_a_folder_a_command_may_not_replace_is_named_in_one_line(rest, capsys, tmp_path):
+def test_a_folder_a_command_may_not_replace_is_named_in_one_line(rest, capsys, tmp_path, run_cli):
     """allan into a folder of someone else's files (the shared atomic.directory refuses it;
     it used to print "ins_sim: : ... exists")."""
-    assert run_cli(capsys, "corrupt", rest, "--preset", "tactical", "--name", "t")[0] == 0
+    assert run_cli("corrupt", rest, "--preset", "tactical", "--name", "t")[0] == 0
     occupied = tmp_path / "occupied"
     occupied.mkdir()
     (occupied / "notes.txt").write_text("mine\n")
-    status, _, err = run_cli(capsys, "allan", rest, "--imu", "t", "--out", occupied)
+    status, _, err = run_cli("allan", rest, "--imu", "t", "--out", occupied)
     assert status == 2
     one_line(err, f"ins_sim: {occupied}: exists and is not a folder this command may replace")
     assert files_of(occupied) == ["notes.txt"]
 
 
-def test_montecarlo_checks_the_altimeter_flags_as_navigate_does(rest, capsys):
+def test_montecarlo_checks_the_altimeter_flags_as_navigate_does(rest, capsys, run_cli):
     before = files_of(rest)
     status, _, err = run_cli(
-        capsys, "montecarlo", rest, "--runs", "2", "--vertical", "baro3", "--baro-bias-m", "1e9"
+        "montecarlo", rest, "--runs", "2", "--vertical", "baro3", "--baro-bias-m", "1e9"
     )
     assert status == 2
     one_line(err, "--baro-bias-m: 1e+09 m is outside [-10000, 10000] m")
     assert files_of(rest) == before
 
 
+@pytest.mark.slow
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
     script = (
         "import signal, threading, os, sys\n"
@@ -529,25 +509,25 @@ def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
     assert files_of(tmp_path) == []
 
 
-def test_library_warnings_never_reach_the_user(rest, capsys):
+def test_library_warnings_never_reach_the_user(rest, capsys, run_cli):
     """An alignment on a log that reads no rate at all makes numpy warn inside the package;
     the user sees the one-line refusal only."""
     log = imu_log.read_log(rest / "imu.txt")
     zero = imu_log.ImuLog(log.t_s, np.zeros_like(log.omega_dps), log.f_mps2)
     imu_log.write_log(rest / "imu.txt", zero)
-    status, _, err = run_cli(capsys, "navigate", rest)
+    status, _, err = run_cli("navigate", rest)
     assert status == 2
     one_line(err, "far below Earth rate")
 
 
-def test_an_os_error_names_its_file(rest, capsys, tmp_path):
+def test_an_os_error_names_its_file(rest, capsys, tmp_path, run_cli):
     locked = tmp_path / "locked"
     locked.mkdir()
     os.chmod(locked, 0o500)
     try:
         if os.access(locked, os.W_OK):
             pytest.skip("running as a user who writes into read-only folders (root)")
-        status, _, err = run_cli(capsys, "navigate", rest, "--out", locked)
+        status, _, err = run_cli("navigate", rest, "--out", locked)
         assert status == 2
         one_line(err, f"{locked}", "Permission denied")
     finally:

@@ -271,20 +271,16 @@ def test_bad_settings_name_the_key(mapping, words):
     assert words in str(info.value)
 
 
-def make_run(tmp_path, duration_s=200.0):
-    log, truth = stationary.stationary(LAT_DEG, LON_DEG, ALT_M, -30.0, 0.45, 0.0, duration_s)
-    run = tmp_path / "run"
-    run.mkdir()
-    imu_log.write_log(run / runs.IMU_NAME, log)
-    tables.write_csv(run / runs.TRUTH_NAME, truth)
-    tables.write_json(
-        run / runs.SETTINGS_NAME, stationary.stationary_settings(LAT_DEG, LON_DEG, ALT_M, 180.0)
+def stationary_run(make_run, tmp_path, duration_s=200.0):
+    """(run directory, its imu.txt as written) of an aircraft at rest at the test's point."""
+    run = make_run(
+        tmp_path / "run", lat_deg=LAT_DEG, lon_deg=LON_DEG, alt_m=ALT_M, duration_s=duration_s
     )
-    return run, log
+    return run, imu_log.read_log(run / runs.IMU_NAME)
 
 
-def test_corrupt_command_writes_the_log_and_records_the_settings(tmp_path, capsys):
-    run, log = make_run(tmp_path)
+def test_corrupt_command_writes_the_log_and_records_the_settings(tmp_path, capsys, make_run):
+    run, log = stationary_run(make_run, tmp_path)
     assert (
         cli.main(
             [
@@ -331,8 +327,8 @@ def test_corrupt_command_writes_the_log_and_records_the_settings(tmp_path, capsy
         (["--name", "../up"], "may hold only letters"),
     ],
 )
-def test_corrupt_bad_flags_exit_2_with_one_line(tmp_path, capsys, flags, words):
-    run, _ = make_run(tmp_path, duration_s=2.0)
+def test_corrupt_bad_flags_exit_2_with_one_line(tmp_path, capsys, make_run, flags, words):
+    run, _ = stationary_run(make_run, tmp_path, duration_s=2.0)
     before = sorted(p.name for p in run.iterdir())
     assert cli.main(["corrupt", str(run), *flags]) == 2
     err = capsys.readouterr().err

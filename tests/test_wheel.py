@@ -107,6 +107,7 @@ def _read_only(package):
     return ["unshare", "-m", "sh", "-c", mount, "sh"] if probe.returncode == 0 else None
 
 
+@pytest.mark.slow
 def test_fly_from_an_empty_folder_with_a_read_only_package(installed):
     venv, script, _, package = installed
     prefix = _read_only(package)

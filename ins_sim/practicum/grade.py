@@ -231,6 +231,10 @@ def grade(key, trajectory, criteria):
         "criteria_file": criteria.source,
         "student": summarise(errors),
         "references": key.reference_summaries,
+        "reference_navigation": {
+            gravity.label: NavigatorConfig(gravity=gravity, align_s=key.align_s).settings()
+            for gravity in Gravity
+        },
     }
     return Grade(passed, entries, document, trajectory, rows, errors, truth_rows)
 

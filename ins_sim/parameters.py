@@ -8,6 +8,7 @@ line runs."""
 SPELLED = {
     "n_runs": "runs",
     "nav_name": "nav",
+    "outages": "outage",
     "altimeter.bias_m": "baro-bias-m",
     "altimeter.noise_m": "baro-noise-m",
     "altimeter.seed": "baro-seed",

@@ -37,6 +37,7 @@ COMMANDS = {
         "write the ideal log of an aircraft at rest, from the formulas",
     ),
     "corrupt": ("corrupt", "write imu-NAME.txt: the run's log with sensor errors put in"),
+    "gnss": ("gnss", "write gnss-NAME.csv: GNSS fixes made from the run's flight"),
     "compare": ("compare", "put several navigation results of one flight side by side"),
     "study": (
         "study",

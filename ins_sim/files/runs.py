@@ -42,6 +42,16 @@ def corrupted_name(name):
     return f"imu-{name}.txt"
 
 
+GNSS_NAME = "gnss"
+"""The name of a run's GNSS fixes when none is given."""
+
+
+def gnss_file_name(name):
+    """File name of the GNSS fixes NAME of a run: gnss.csv for GNSS_NAME, else
+    gnss-NAME.csv (as nav.csv and nav-NAME.csv)."""
+    return "gnss.csv" if name == GNSS_NAME else f"gnss-{name}.csv"
+
+
 def result_paths(out_dir, name=None):
     """{kind: path} of the files of one navigation result (RESULT_FILES); a result ``name``
     (checks.check_name) gives nav-NAME.csv, errors-NAME.csv and so on."""
@@ -213,8 +223,14 @@ RUN_FILES = (IMU_NAME, TRUTH_NAME, SETTINGS_NAME)
 
 
 def is_run_file(name):
-    """True for a file a run directory is made of (its log, truth, settings, imu-NAME.txt)."""
-    return name in RUN_FILES or (name.startswith("imu-") and name.endswith(".txt"))
+    """True for a file a run directory is made of (its log, truth, settings, imu-NAME.txt,
+    gnss-NAME.csv)."""
+    return (
+        name in RUN_FILES
+        or (name.startswith("imu-") and name.endswith(".txt"))
+        or name == gnss_file_name(GNSS_NAME)
+        or (name.startswith("gnss-") and name.endswith(".csv"))
+    )
 
 
 def results_in(run_dir):
@@ -246,10 +262,11 @@ def _same_run(run_dir, files):
     return True
 
 
-def write_run(out_dir, log, truth, settings, extra_logs=(), force=False):
+def write_run(out_dir, log, truth, settings, extra_logs=(), force=False, extra_files=None):
     """Write a run directory whole or not at all: imu.txt (the ImuLog ``log``), truth.csv (the
     DataFrame ``truth``), run.json (``settings`` with the flight's identity ``flight_id``
-    added) and the (file name, ImuLog) ``extra_logs``.
+    added), the (file name, ImuLog) ``extra_logs`` and the {file name: bytes} ``extra_files``
+    (a scenario's GNSS fixes).
 
     A folder that already holds these very bytes is left as it is, results and all (returns
     False). A run directory holding results (results_in) is replaced only with ``force``;
@@ -261,6 +278,7 @@ def write_run(out_dir, log, truth, settings, extra_logs=(), force=False):
         TRUTH_NAME: tables.format_csv(truth, TRUTH_DECIMALS),
     }
     files.update((name, imu_log.format_log(extra)) for name, extra in extra_logs)
+    files.update(extra_files or {})
     files[SETTINGS_NAME] = tables.json_bytes({**settings, "flight_id": digest(files[TRUTH_NAME])})
     check_run_target(out_dir)
     atomic.clean_leftovers(out_dir.parent)

@@ -7,6 +7,7 @@ and the manual's angles psi (toward West), theta, gamma (deg). Truth may carry m
 Every such frame is built by ``nav_frame`` from these column names.
 """
 
+import io
 import json
 from pathlib import Path
 
@@ -164,6 +165,14 @@ def format_csv(frame, decimals=None):
     return b"".join(csv_chunks(frame, decimals))
 
 
+def as_written(frame, decimals=None):
+    """The table as it reads back from its CSV (format_csv, then pandas' reader as read_csv
+    calls it), so that what is computed from it equals what is computed from the file."""
+    return pd.read_csv(
+        io.BytesIO(format_csv(frame, decimals)), encoding="utf-8-sig", dtype={"phase": "category"}
+    )
+
+
 def write_csv(path, frame, decimals=None):
     """Write a DataFrame as CSV atomically, formatted chunk by chunk (see csv_chunks)."""
     atomic.write_files({path: csv_chunks(frame, decimals)})
@@ -185,9 +194,22 @@ PLAUSIBLE = {
 Dead Sea's floor to 1000 km, speeds under 10 km/s."""
 
 
-def _line_of_row(path, row):
+def line_of_data_row(path, row):
     """file:line of data row ``row`` of a CSV with one header line (blank lines skipped)."""
     return line_of_row(path, row, 2)
+
+
+def read_header(path):
+    """The column names of a CSV file's header line; InputError naming the file if it cannot
+    be read as CSV."""
+    path = Path(path)
+    check_lines(path)
+    try:
+        return list(pd.read_csv(path, nrows=0, encoding="utf-8-sig").columns)
+    except OSError as exc:
+        raise open_error(path, exc) from None
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputError(path, f"not a readable CSV table ({exc})") from None
 
 
 def read_csv(path, required=NAV_COLUMNS, extra=None):
@@ -220,7 +242,7 @@ def read_csv(path, required=NAV_COLUMNS, extra=None):
             values = pd.to_numeric(column.astype(str), errors="coerce")
             row = int(np.flatnonzero(values.isna().to_numpy())[0])
             raise InputError(
-                _line_of_row(path, row),
+                line_of_data_row(path, row),
                 f"column {c} is not a number: {checks.shown(column.iloc[row])}",
             )
         values = column.to_numpy(dtype=np.float64)
@@ -230,14 +252,14 @@ def read_csv(path, required=NAV_COLUMNS, extra=None):
             row = int(np.flatnonzero(bad)[0])
             found = "missing" if np.isnan(values[row]) else f"{values[row]:g}"
             raise InputError(
-                _line_of_row(path, row),
+                line_of_data_row(path, row),
                 f"column {c} is {found}; expected a finite number in [{low:g}, {high:g}]",
             )
     if "t_s" in required:
         steps = np.diff(frame["t_s"].to_numpy(dtype=np.float64))
         if (steps <= 0.0).any():
             row = int(np.flatnonzero(steps <= 0.0)[0]) + 1
-            raise InputError(_line_of_row(path, row), "time t_s does not increase")
+            raise InputError(line_of_data_row(path, row), "time t_s does not increase")
     give_back_memory()
     return frame
 

@@ -23,8 +23,9 @@ import numpy as np
 import pandas as pd
 
 from ins_sim.constants import JSBSIM_RATE_HZ
-from ins_sim.files import imu_log, runs
+from ins_sim.files import imu_log, runs, tables
 from ins_sim.flight import imu_synth, jsbsim_fdm, truth
+from ins_sim.flight.gnss import DECIMALS, named_fixes
 from ins_sim.flight.jsbsim_fdm import FIELD, FIELDS, Fdm
 from ins_sim.flight.pilot import FlightError, Pilot
 from ins_sim.flight.scenario import Scenario
@@ -209,11 +210,12 @@ def flight_settings(flight):
 
 def write_flight(flight, out_dir, force=False):
     """Write a flight's run directory whole (files.runs.write_run): imu.txt, truth.csv,
-    run.json, and an imu-NAME.txt for each of the scenario's sensor_errors (drawn with the
+    run.json, an imu-NAME.txt for each of the scenario's sensor_errors (drawn with the
     scenario's seed on imu.txt as written, so that ``corrupt`` on the run gives the same
-    bytes). A folder holding this very run is kept with its results (returns False); one
-    holding results of another is replaced only with ``force``; a folder that is not a run,
-    never (write_run checks it)."""
+    bytes) and a gnss-NAME.csv for each of its gnss settings (drawn with that seed on the truth
+    and log as written, so that ``gnss`` on the run gives the same bytes). A folder holding
+    this very run is kept with its results (returns False); one holding results of another is
+    replaced only with ``force``; a folder that is not a run, never (write_run checks it)."""
     settings = flight_settings(flight)
     named = flight.scenario.sensor_errors
     corrupted = (
@@ -222,7 +224,17 @@ def write_flight(flight, out_dir, force=False):
     if corrupted:
         settings["sensor_errors"] = {name: entry for name, _, entry in corrupted}
     extra = [(runs.corrupted_name(name), log) for name, log, _ in corrupted]
-    return runs.write_run(out_dir, flight.log, flight.truth, settings, extra, force=force)
+    fixes = {}
+    if flight.scenario.gnss:
+        truth = tables.as_written(flight.truth, runs.TRUTH_DECIMALS)
+        made = named_fixes(
+            truth, imu_log.as_written(flight.log), flight.scenario.gnss, flight.scenario.seed
+        )
+        settings["gnss"] = {name: entry for name, _, entry in made}
+        fixes = {entry["file"]: tables.format_csv(frame, DECIMALS) for _, frame, entry in made}
+    return runs.write_run(
+        out_dir, flight.log, flight.truth, settings, extra, force=force, extra_files=fixes
+    )
 
 
 def phase_entries(flight):

@@ -24,6 +24,7 @@ from ins_sim.flight.phases import CLIMB_PITCH_RANGE_DEG as CLIMB_PITCH_RANGE_DEG
 from ins_sim.flight.phases import HEADING_TOLERANCE_DEG as HEADING_TOLERANCE_DEG
 from ins_sim.flight.phases import KINDS, Takeoff
 from ins_sim.sensors.error_model import errors_from_mapping
+from ins_sim.sensors.gnss import settings_from_mapping
 
 MIN_ALIGN_S = 180.0
 """The manual's alignment: three minutes or more (section 4.1)."""
@@ -64,8 +65,10 @@ class Scenario:
     seed: int
     path: Path
     sensor_errors: tuple = ()
-    description: str = ""
     """(name, SensorErrors, preset or None) of each log with sensor errors ``fly`` also writes."""
+    description: str = ""
+    gnss: tuple = ()
+    """(name, sensors.gnss.GnssSettings) of each file of GNSS fixes ``fly`` also writes."""
 
 
 def _phase(s, aircraft, elevation_m):
@@ -85,6 +88,20 @@ def _sensor_errors(s):
             mapping, s.path, label=lambda key, name=name: f"key {s.key(name)}.{key}"
         )
         out.append((name, errors, mapping.get("preset")))
+        s.used.add(name)
+    return tuple(out)
+
+
+def _gnss(s):
+    """The scenario's ``gnss``: NAME -> settings of sensors.gnss.settings_from_mapping; ``fly``
+    writes gnss-NAME.csv for each, drawn with the scenario's seed."""
+    out = []
+    for name in s.data:
+        checks.check_name(name, s.path, f"key {s.key(name)}: GNSS name")
+        settings = settings_from_mapping(
+            s.data[name], s.path, label=lambda key, name=name: f"key {s.key(name)}.{key}"
+        )
+        out.append((name, settings))
         s.used.add(name)
     return tuple(out)
 
@@ -128,6 +145,7 @@ def load_scenario(path, seed=None):
     imu_section.done()
     file_seed = s.seed("seed")
     sensor_errors = _sensor_errors(s.section("sensor_errors", default={}))
+    gnss = _gnss(s.section("gnss", default={}))
     phases = tuple(_phase(p, aircraft, start.elevation_m) for p in s.sections("phases"))
     s.done()
     takeoffs = [k for k, p in enumerate(phases) if isinstance(p, Takeoff)]
@@ -154,4 +172,5 @@ def load_scenario(path, seed=None):
         path=path,
         sensor_errors=sensor_errors,
         description=description,
+        gnss=gnss,
     )

@@ -98,8 +98,16 @@ def test_impossible_targets_and_settings(tmp_path, change, expected):
 
 def test_unknown_aircraft(tmp_path):
     path = _variant(tmp_path, lambda d: d.update(aircraft="747"))
-    with pytest.raises(InputError, match=r"747\.yaml: no such file"):
+    with pytest.raises(InputError, match=r"^747: no packaged aircraft of this name; the packaged"):
         load_scenario(path)
+
+
+def test_an_unknown_scenario_name_lists_the_packaged_ones_not_a_path(run_cli):
+    """``fly nosuch`` names what was typed and the packaged scenarios, not a file in the
+    installation's folders."""
+    status, _, err = run_cli("fly", "nosuch")
+    assert status == 2 and err.startswith("ins_sim: nosuch: no packaged scenario of this name")
+    assert "takeoff" in err and "/" not in err.split("(")[0]
 
 
 def test_command_exits_2_on_a_bad_file(tmp_path, capsys):

@@ -49,9 +49,10 @@ def find(kind, name_or_path, relative_to=None):
         return path
     path = folder(kind) / f"{text}.yaml"
     if not path.is_file():
+        what = "scenario" if kind == "scenarios" else kind
         raise InputError(
-            path,
-            f"no such file; the packaged {kind} are {', '.join(names(kind))} (or give a path to "
-            "a .yaml file)",
+            text,
+            f"no packaged {what} of this name; the packaged {kind} are "
+            f"{', '.join(names(kind))} (or give a path to a .yaml file)",
         )
     return path

@@ -126,6 +126,30 @@ def test_the_trajectory_of_another_variant_is_recognised(made, tmp_path, capsys)
     assert [table[v]["result"] for v in ("v01", "v03")] == ["missing", "missing"]
 
 
+def test_a_truncated_copy_of_a_classmates_file_is_flagged(made, tmp_path):
+    """v02 hands in the first 150 s of v01's file written again with six decimals: noted as a
+    truncated copy of it; v01's own file and v03's honest one (another log) are not flagged."""
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    original = submission(made, "v01", subs / "v01.txt")
+    submission(made, "v03", subs / "v03.txt")
+    rows = [line.split() for line in original.read_text().splitlines()[1:]]
+    t0 = float(rows[0][0])
+    kept = [r for r in rows if float(r[0]) <= t0 + 150.0]
+    (subs / "v02.txt").write_text(
+        "".join(" ".join(f"{float(x):.6f}" for x in r) + "\n" for r in kept)
+    )
+    assert cli.main(["grade", str(made), str(subs), "--out", str(tmp_path / "g")]) == 0
+    with open(tmp_path / "g" / "class-grades.csv", encoding="utf-8", newline="") as f:
+        table = {r["variant"]: r for r in csv.DictReader(f)}
+    assert table["v02"]["note"].startswith(
+        f"a truncated copy of {ROSTER[0]}'s file v01.txt (v01): its {len(kept)} rows to "
+        f"t = {float(kept[-1][0]):.2f} s are that file's, which holds {len(rows)}"
+    ), table["v02"]["note"]
+    assert table["v01"]["note"] == "" and table["v03"]["note"] == ""
+    assert table["v01"]["result"] == "pass" and table["v03"]["result"] == "pass"
+
+
 def test_a_class_from_a_scenario_flies_each_start_heading(tmp_path):
     """Two variants of the light aircraft's circuit cut two seconds after the alignment, the
     second turned by 90 deg: two flights, whose truths start 90 deg apart in heading (psi

@@ -33,9 +33,12 @@ def takeoff():
 
 
 @functools.cache
-def rows_of(**fault):
-    """The tests' own navigator on the take-off's log, with a fault or none."""
-    _, _, (t, omega, f), settings = takeoff()
+def rows_of(log=None, **fault):
+    """The tests' own navigator on the take-off's log (or the run's log named ``log``), with
+    a fault or none."""
+    run_dir, _, (t, omega, f), settings = takeoff()
+    if log is not None:
+        t, omega, f = student.read_log(run_dir / log)
     start = settings["start"]
     return student.navigate(
         t,
@@ -125,6 +128,70 @@ def test_a_student_with_a_fault_fails(tmp_path, fault):
     failed = {e["name"] for e in result.criteria if not e["pass"]}
     assert not result.passed
     assert {"horizontal_end", "horizontal_from_reference", "vertical_from_reference"} <= failed
+
+
+def test_a_trajectory_of_another_log_of_the_run_is_recognised(tmp_path, run_cli):
+    """Navigated from imu-tactical.txt (the tests' own navigator), graded with --imu tactical:
+    PASS into tactical-grade/. Graded again without --imu, the grade fails against imu.txt and
+    says which log it fits, and refuses to replace the earlier PASS; with --force it does and
+    says so."""
+    run_dir, _, _, _ = takeoff()
+    path = write(tmp_path / "tactical.txt", rows_of("imu-tactical.txt"))
+    folder = tmp_path / "tactical-grade"
+    status, out, _ = run_cli("grade", run_dir, path, "--imu", "tactical")
+    assert status == 0 and "PASS: all 7 criteria met" in out and "hint:" not in out
+    passed = (folder / "grade.json").read_bytes()
+    status, out, err = run_cli("grade", run_dir, path)
+    assert status == 2 and out == ""
+    assert err.strip().split(": ", 1)[1] == (
+        f"{folder}: holds an earlier grade (PASS of {path} against log "
+        "imu-tactical.txt); write this grade elsewhere with --out, or replace it with --force"
+    )
+    assert (folder / "grade.json").read_bytes() == passed
+    status, out, _ = run_cli("grade", run_dir, path, "--force")
+    assert status == 0 and "FAIL:" in out
+    assert (
+        "hint: looks like imu-tactical.txt (7 of 7 criteria met against it): grade with "
+        "--imu tactical" in out
+    )
+    assert f"replaced the grade {folder} held before: an earlier grade (PASS of {path}" in out
+    document = json.loads((folder / "grade.json").read_text())
+    assert document["pass"] is False
+    assert document["other_logs"]["imu-tactical.txt"] == 7 > document["other_logs"]["imu.txt"]
+
+
+def truth_rows(**negated):
+    """The take-off's truth from the end of the alignment, each angle of ``negated`` (psi,
+    theta, gamma: True) written with the opposite sign."""
+    run_dir, key, _, _ = takeoff()
+    truth = tables.read_csv(run_dir / "truth.csv")
+    rows = truth[truth["t_s"] >= key.nav_start_s - 1e-6][list(tables.NAV_COLUMNS)].copy()
+    for angle in negated:
+        rows[f"{angle}_deg"] = -rows[f"{angle}_deg"]
+    return rows.to_numpy().tolist()
+
+
+@pytest.mark.parametrize(
+    "negated,said",
+    [
+        ({"psi": True}, ["psi looks counted toward East"]),
+        ({"theta": True}, ["theta looks of the wrong sign"]),
+        ({"psi": True, "gamma": True}, ["psi looks counted toward East", "gamma looks of"]),
+    ],
+    ids=["psi-east", "theta", "psi-and-gamma"],
+)
+def test_a_sign_slip_in_the_angles_is_diagnosed(tmp_path, negated, said):
+    """The flight's own attitude with psi counted toward East (or theta, gamma negated) fails
+    on attitude alone and the grade says which angle; the attitude as flown passes."""
+    right = graded(write(tmp_path / "truth.txt", truth_rows()))
+    assert right.passed and right.document["diagnosis"] == [], grade.grade_lines(right)
+    result = graded(write(tmp_path / "slip.txt", truth_rows(**negated)))
+    failed = [e["name"] for e in result.criteria if not e["pass"]]
+    assert failed == ["attitude_from_reference"]
+    assert len(result.document["diagnosis"]) == len(said)
+    for line, start in zip(result.document["diagnosis"], said):
+        assert line.startswith(start), line
+    assert grade.grade_lines(result)[-1].startswith("hint: ")
 
 
 def test_half_the_flight_fails_on_coverage(tmp_path):

@@ -14,15 +14,17 @@ def is_class(folder):
     return (Path(folder) / classroom.KEY_DIR / classroom.ROSTER_NAME).is_file()
 
 
-def run(first, second, *, imu=None, criteria=None, out=None):
+def run(first, second, *, imu=None, criteria=None, out=None, force=False):
     """Grade the trajectory file ``second`` against the run ``first`` (the log ``imu``
     the student was given), or, when ``first`` is a class folder, the folder of submissions
     ``second``; with the criteria file ``criteria`` (default: the packaged one) into
-    ``out``."""
+    ``out``; a single grade replaces an earlier one only with ``force``."""
     if is_class(first):
         if imu is not None:
             raise InputError(Parameter("imu"), "a class's roster names each student's log")
         lines, written = class_grades.grade_class(first, second, criteria=criteria, out=out)
     else:
-        _, lines, written = grade.grade_files(first, second, imu=imu, criteria=criteria, out=out)
+        _, lines, written = grade.grade_files(
+            first, second, imu=imu, criteria=criteria, out=out, force=force
+        )
     return Outcome([*lines, wrote_line(written)], written)

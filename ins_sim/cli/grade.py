@@ -6,6 +6,7 @@ from ins_sim.parameters import flag
 
 EXAMPLES = """examples:
   %(prog)s runs/takeoff ivanov.txt --imu tactical     # the criteria, PASS or FAIL
+  %(prog)s runs/takeoff ivanov.txt --force            # grade again over ivanov-grade/
   %(prog)s class submissions                          # every student's file, one table
 """
 
@@ -36,9 +37,21 @@ def configure(p):
         help="folder to write (default: STEM-grade beside the trajectory; grades/ in the class "
         "folder)",
     )
+    p.add_argument(
+        flag("force"),
+        action="store_true",
+        help="replace the grade already in the folder (a grade is never replaced without it)",
+    )
 
 
 def run(args):
     from ins_sim.app import grade
 
-    return grade.run(args.first, args.second, imu=args.imu, criteria=args.criteria, out=args.out)
+    return grade.run(
+        args.first,
+        args.second,
+        imu=args.imu,
+        criteria=args.criteria,
+        out=args.out,
+        force=args.force,
+    )

@@ -8,7 +8,10 @@ A submission is a file of the folder named by the student's roster name or by th
 student has one result: pass, fail, not graded (the file could not be read, or looks like
 radians, metres or another flight: the note says which and where) or missing. A trajectory that
 fails its own variant but lies within the from-reference bounds of another variant's reference
-solutions at the same last time is noted as looking like that variant's flight.
+solutions at the same last time is noted as looking like that variant's flight. A file whose
+rows are a classmate's rows at the same times (to COPY_TOLERANCE, over at least MIN_COPY_S of
+navigation), all of them or the first ones (a truncated copy), is noted as a copy of that file,
+whatever its grade.
 """
 
 import csv
@@ -16,6 +19,8 @@ import html
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, runs, tables
@@ -31,6 +36,14 @@ CLASS_FILES = {"csv": "class-grades.csv", "html": "class-grades.html"}
 SHOWN = ("horizontal_end", "vertical_end", "horizontal_from_reference", "vertical_from_reference")
 """The criteria whose values the printed table shows (the CSV and the page show all)."""
 CROSS_CHECK = ("horizontal_from_reference", "vertical_from_reference")
+COPY_TOLERANCE = {"deg": 1e-6, "m": 1e-2, "mps": 1e-2}
+"""Largest difference, by a column's unit suffix, between a copy's numbers and the original's:
+six decimals of a degree (0.1 m) and a centimetre, so that a copy written again with fewer
+decimals is still one."""
+MIN_COPY_S = 60.0
+"""Shortest stretch of equal rows taken for a copy: at the start every trajectory sits at the
+same start point, and after a minute the logs of two variants (sensor errors of other seeds,
+or another flight) part by metres."""
 
 
 @dataclass
@@ -93,6 +106,45 @@ def _looks_like(last, own, ends, criteria):
     return None
 
 
+def same_rows(copy, original):
+    """True when every row of the frame ``copy`` equals a row of ``original`` at the same time
+    (COPY_TOLERANCE on the columns both have) and those rows span MIN_COPY_S or more."""
+    keys_copy, keys_original = time_keys(copy["t_s"]), time_keys(original["t_s"])
+    found = np.isin(keys_copy, keys_original)
+    t_s = copy["t_s"].to_numpy()
+    if not found.all() or t_s[-1] - t_s[0] < MIN_COPY_S:
+        return False
+    order = np.argsort(keys_original, kind="stable")
+    at = order[np.searchsorted(keys_original[order], keys_copy)]
+    for column in copy.columns.intersection(original.columns).drop("t_s"):
+        limit = COPY_TOLERANCE[column.rsplit("_", 1)[1]]
+        a = copy[column].to_numpy()
+        b = original[column].to_numpy()[at]
+        if not np.all(np.abs(a - b) <= limit):
+            return False
+    return True
+
+
+def copy_notes(trajectories, students):
+    """{variant: note} of the submissions that copy a classmate's (same_rows), from
+    ``trajectories`` {variant: practicum.trajectory.Trajectory} and ``students`` {variant:
+    name}: "a truncated copy of" when the copy holds fewer rows, "the same rows as" else."""
+    notes = {}
+    for variant, mine in trajectories.items():
+        for other, theirs in trajectories.items():
+            if other == variant or not same_rows(mine.frame, theirs.frame):
+                continue
+            n_mine, n_theirs = len(mine.frame), len(theirs.frame)
+            what = "a truncated copy of" if n_mine < n_theirs else "the same rows as"
+            t_end = float(mine.frame["t_s"].iloc[-1])
+            notes[variant] = (
+                f"{what} {students[other]}'s file {theirs.path.name} ({other}): its {n_mine} "
+                f"rows to t = {t_end:.2f} s are that file's, which holds {n_theirs}"
+            )
+            break
+    return notes
+
+
 def grade_class(class_dir, submissions, criteria=None, out=None):
     """Grade a folder of submissions against a class's key.
 
@@ -117,7 +169,7 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
     out = Path(out) if out is not None else key.folder / GRADES_DIR
     check_target(out, is_grades_dir, "a folder of class grades")
     found, unknown = find_submissions(submissions, key.rows)
-    entries, files, ends, lasts, truths = [], {}, {}, {}, {}
+    entries, files, ends, lasts, truths, trajectories = [], {}, {}, {}, {}, {}
     for row in key.rows:
         variant = row["variant"]
         entry = Entry(row["student"], variant)
@@ -136,7 +188,8 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
             entry.result, entry.note = "not graded", "more than one file for this student"
             continue
         try:
-            result = grade.grade(variant_key, read_trajectory(paths[0]), criteria)
+            trajectories[variant] = read_trajectory(paths[0])
+            result = grade.grade(variant_key, trajectories[variant], criteria)
         except InputError as exc:
             entry.result, entry.note = "not graded", str(exc)
             continue
@@ -153,6 +206,10 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
             if other is not None:
                 student = next(e.student for e in entries if e.variant == other)
                 entry.note = f"looks like the flight of variant {other} ({student})"
+    copies = copy_notes(trajectories, {e.variant: e.student for e in entries})
+    for entry in entries:
+        if entry.variant in copies:
+            entry.note = "; ".join(n for n in (copies[entry.variant], entry.note) if n)
     names = [c.name for c in criteria.items]
     files[Path(CLASS_FILES["csv"])] = table_csv(entries, names)
     files[Path(CLASS_FILES["html"])] = class_page(key, entries, names, criteria, unknown).encode()

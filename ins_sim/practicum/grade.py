@@ -5,6 +5,11 @@ The trajectory is scored against the flight's truth (scoring.nav_errors) and aga
 reference solutions: the package's own navigator (the manual's method) on the same log with
 each of its gravity models (nav.config.Gravity). Each criterion of criteria.Criteria is
 then decided at the student's last row; docs/practicum.md derives the default bounds.
+
+A grade that fails explains what it can: an attitude that meets its criterion once psi, theta
+or gamma is negated is a sign slip (psi counted toward East, as an aviation heading is), and a
+trajectory that meets more criteria against another log of the run (imu.txt, imu-NAME.txt)
+was navigated from that log.
 """
 
 import functools
@@ -15,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ins_sim.exceptions import InputError
+from ins_sim.exceptions import InputError, named
 from ins_sim.files import atomic, runs
-from ins_sim.files.tables import json_bytes, rows_at
+from ins_sim.files.tables import json_bytes, read_json, rows_at
 from ins_sim.inputs import run as run_input
 from ins_sim.nav.config import Gravity, NavigatorConfig
 from ins_sim.nav.start import StartPoint
@@ -28,6 +33,14 @@ from ins_sim.scoring.nav_errors import row_errors, summarise
 
 GRADE_FILES = {"json": "grade.json", "html": "grade.html"}
 ANGLES = ("psi_arcmin", "theta_arcmin", "gamma_arcmin")
+SIGN_SLIPS = {
+    "psi_deg": "psi looks counted toward East, as an aviation heading is: the manual counts "
+    "it toward West (section 2), psi = -heading",
+    "theta_deg": "theta looks of the wrong sign: the manual's pitch is positive nose up",
+    "gamma_deg": "gamma looks of the wrong sign: the manual's roll is positive right wing down",
+}
+"""Angle column -> what a trajectory whose attitude fits once that angle is negated did."""
+ATTITUDE = "attitude_from_reference"
 
 
 @dataclass(frozen=True)
@@ -209,6 +222,7 @@ def grade(key, trajectory, criteria):
     document = {
         "pass": passed,
         "criteria": entries,
+        "diagnosis": sign_slips(key, rows.iloc[[-1]], criteria, entries),
         "trajectory": {
             "path": str(trajectory.path),
             "rows": len(trajectory.frame),
@@ -239,7 +253,83 @@ def grade(key, trajectory, criteria):
     return Grade(passed, entries, document, trajectory, rows, errors, truth_rows)
 
 
-def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
+def sign_slips(key, last, criteria, entries):
+    """What the failed attitude of the row ``last`` (a one-row frame) looks like: a line for
+    the fewest angles (SIGN_SLIPS) whose negation makes the attitude criterion pass at that
+    row, [] when it passes, is not graded, or no negation helps."""
+    entry = next((e for e in entries if e["name"] == ATTITUDE), None)
+    if entry is None or entry["pass"]:
+        return []
+    judge = next(c for c in criteria.items if c.name == ATTITUDE)
+    references = key.references_at(last["t_s"].to_numpy())
+    for count in range(1, len(SIGN_SLIPS) + 1):
+        for columns in itertools.combinations(SIGN_SLIPS, count):
+            flipped = last.copy()
+            flipped[list(columns)] = -flipped[list(columns)]
+            value, base = from_reference(references, flipped)[ATTITUDE]
+            if judge.judge(value, base)["pass"]:
+                names = " and ".join(c.removesuffix("_deg") for c in columns)
+                return [
+                    f"{SIGN_SLIPS[c]} ({ATTITUDE} would be {value:.2f} arcmin with {names} "
+                    f"negated, bound {entry['bound']:.2f})"
+                    for c in columns
+                ]
+    return []
+
+
+def run_logs(run_dir):
+    """The file names of a run's logs: imu.txt and every imu-NAME.txt, sorted."""
+    names = [p.name for p in Path(run_dir).glob("imu*.txt") if runs.is_run_file(p.name)]
+    return sorted(n for n in names if n == runs.IMU_NAME or n.startswith("imu-"))
+
+
+def imu_of(name):
+    """The ``imu`` value that names the log file ``name`` (None for imu.txt)."""
+    if name == runs.IMU_NAME:
+        return None
+    return name.removeprefix("imu-").removesuffix(".txt")
+
+
+def other_logs(key, trajectory, criteria, result):
+    """{log file name: criteria met} of the trajectory graded against every other log of the
+    run (the reference solutions of each), and the one it fits better than its own (most
+    criteria met, more than against its own log; None if none)."""
+    met = {key.imu_path.name: sum(e["pass"] for e in result.criteria)}
+    for name in run_logs(key.run_dir):
+        if name in met:
+            continue
+        try:
+            other = grade(load_key(key.run_dir, name, truth=key.truth), trajectory, criteria)
+        except InputError:
+            continue
+        met[name] = sum(e["pass"] for e in other.criteria)
+    best = max(met, key=lambda n: (met[n], n == key.imu_path.name))
+    return met, (best if met[best] > met[key.imu_path.name] else None)
+
+
+def looks_like_line(name, met, total):
+    """The line that says which log a trajectory was navigated from."""
+    imu = imu_of(name)
+    how = f"grade with {named('imu')} {imu}" if imu else f"grade without {named('imu')}"
+    return f"looks like {name} ({met[name]} of {total} criteria met against it): {how}"
+
+
+def earlier_grade(out):
+    """What names the grade already in the folder ``out`` (its verdict, its trajectory and
+    log), None when there is none."""
+    path = Path(out) / GRADE_FILES["json"]
+    if not path.is_file():
+        return None
+    try:
+        found = read_json(path)
+        verdict = "PASS" if found["pass"] else "FAIL"
+        what = f"{verdict} of {found['trajectory']['path']} against log {found['run']['imu']}"
+    except (InputError, KeyError, TypeError):
+        what = "unreadable"
+    return f"an earlier grade ({what})"
+
+
+def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None, force=False):
     """Grade a trajectory file against a run and write grade.json and grade.html (the
     ``grade RUN TRAJECTORY`` command).
 
@@ -256,6 +346,9 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
     out : str, Path or None
         The folder of grade.json and grade.html (default: TRAJECTORY-STEM-grade beside the
         trajectory).
+    force : bool
+        Replace a grade already in ``out``; without it an earlier grade is never replaced
+        (InputError naming it).
 
     Returns
     -------
@@ -264,15 +357,29 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
     """
     from ins_sim.practicum.criteria import load_criteria
 
+    path = Path(trajectory_path)
+    out = Path(out) if out is not None else path.parent / f"{path.stem}-grade"
+    earlier = earlier_grade(out)
+    if earlier is not None and not force:
+        raise InputError(
+            out,
+            f"holds {earlier}; write this grade elsewhere with {named('out')}, or replace it with "
+            f"{named('force')}",
+        )
     criteria = load_criteria(criteria)
     trajectory = student.read_trajectory(trajectory_path)
     key = load_key(run_dir, imu)
     result = grade(key, trajectory, criteria)
-    path = Path(trajectory_path)
-    out = Path(out) if out is not None else path.parent / f"{path.stem}-grade"
+    if not result.passed:
+        met, best = other_logs(key, trajectory, criteria, result)
+        result.document["other_logs"] = met
+        if best is not None:
+            line = looks_like_line(best, met, len(result.criteria))
+            result.document["diagnosis"].insert(0, line)
     files = {out / name: data for name, data in grade_bytes(key, result).items()}
     atomic.write_files(files)
-    return result, grade_lines(result), list(files)
+    replaced = [f"replaced the grade {out} held before: {earlier}"] if earlier else []
+    return result, grade_lines(result) + replaced, list(files)
 
 
 def cell(value):
@@ -315,6 +422,7 @@ def grade_lines(result):
         f"{', '.join(Gravity.labels())}; criteria: {d['criteria_file']}",
         *criteria_table(result.criteria),
         verdict(result.criteria),
+        *(f"hint: {line}" for line in d["diagnosis"]),
     ]
 
 

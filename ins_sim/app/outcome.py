@@ -12,6 +12,8 @@ class Status(enum.IntEnum):
     OK = 0
     FLIGHT_FAILED = 1
     """A flight crashed, left the envelope or missed a phase's target (nothing written)."""
+    NOT_READY = 1
+    """``check`` found a trajectory not ready to hand in (the lines say why)."""
     BAD_INPUT = 2
     """Bad input or a file that cannot be written (one line naming it; nothing written)."""
     INTERRUPTED = 130

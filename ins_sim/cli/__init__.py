@@ -48,6 +48,10 @@ COMMANDS = {
         "write a run's truth and navigated tracks as KML (Google Earth) or GPX",
     ),
     "handout": ("handout", "what a student receives: the log, the start point, the task"),
+    "check": (
+        "check",
+        "check a trajectory against its hand-out before handing it in (no truth needed)",
+    ),
     "grade": (
         "grade",
         "grade a student's trajectory against the flight (RUN TRAJECTORY), or a class's "

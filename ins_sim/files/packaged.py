@@ -1,8 +1,10 @@
-"""The aircraft descriptions and scenarios shipped with the package.
+"""The aircraft descriptions and scenarios shipped with the package, and the docs a hand-out
+carries.
 
-They live in the repository's top-level ``aircraft/`` and ``scenarios/`` folders; a built
-wheel carries them as ``ins_sim/aircraft/`` and ``ins_sim/scenarios/`` (pyproject.toml maps
-the folders into the package). A bare name (``takeoff``, ``737``) means a packaged file.
+They live in the repository's top-level ``aircraft/``, ``scenarios/`` and ``docs/`` folders; a
+built wheel carries them as ``ins_sim/aircraft/``, ``ins_sim/scenarios/`` and ``ins_sim/docs/``
+(pyproject.toml maps the folders into the package; of docs/ only what a hand-out copies).
+A bare name (``takeoff``, ``737``) means a packaged file.
 """
 
 from pathlib import Path
@@ -10,7 +12,7 @@ from pathlib import Path
 from ins_sim.exceptions import InputError
 
 PACKAGE_DIR = Path(__file__).resolve().parent.parent
-KINDS = ("aircraft", "scenarios")
+KINDS = ("aircraft", "scenarios", "docs")
 SUFFIXES = (".yaml", ".yml")
 
 

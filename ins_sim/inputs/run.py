@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ins_sim.exceptions import InputError, Parameter, named
-from ins_sim.files import checks, imu_log, tables
+from ins_sim.files import checks, imu_log, start_file, tables
 from ins_sim.files.bounded import give_back_memory
 from ins_sim.files.runs import (
     IMU_NAME,
@@ -124,8 +124,9 @@ def resolve(path=None, imu=None, lat_deg=None, lon_deg=None, alt_m=None, align_s
     Parameters
     ----------
     path : str, Path or None
-        A run directory (imu.txt, run.json, truth.csv) or a bare IMU log; None: the newest run
-        under runs/ (files.runs.latest_run).
+        A run directory (imu.txt, run.json, truth.csv), a hand-out folder (imu.txt and
+        start.txt, files.start_file, read where there is no run.json) or a bare IMU log; None:
+        the newest run under runs/ (files.runs.latest_run).
     imu : str or None
         The log's file name inside the run directory (default imu.txt).
     lat_deg, lon_deg, alt_m, align_s : float or None
@@ -149,6 +150,10 @@ def resolve(path=None, imu=None, lat_deg=None, lon_deg=None, alt_m=None, align_s
         settings_path = run_dir / SETTINGS_NAME
         settings = read_settings(run_dir)
         truth_path = run_dir / TRUTH_NAME
+        if not settings and (run_dir / start_file.START_NAME).is_file():
+            settings_path = run_dir / start_file.START_NAME
+            limits = {**START_LIMITS, "align_s": ("s", *ALIGN_LIMITS_S, "")}
+            settings = start_file.as_settings(start_file.read_start(settings_path, limits))
     elif path.is_file():
         run_dir = path.parent
         imu_path = path

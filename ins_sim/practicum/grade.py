@@ -144,10 +144,17 @@ class Grade:
     truth_rows: pd.DataFrame
 
 
+def longest_gap(t_s, nav_start_s, nav_end_s):
+    """(length, first, last time in s) of the longest stretch of [nav_start_s, nav_end_s]
+    without a row at the times ``t_s``."""
+    edges = np.concatenate([[nav_start_s], np.asarray(t_s, dtype=float), [nav_end_s]])
+    k = int(np.argmax(np.diff(edges)))
+    return float(edges[k + 1] - edges[k]), float(edges[k]), float(edges[k + 1])
+
+
 def coverage_gap_s(t_s, nav_start_s, nav_end_s):
     """The longest stretch of [nav_start_s, nav_end_s] without a row at the times ``t_s``."""
-    edges = np.concatenate([[nav_start_s], np.asarray(t_s, dtype=float), [nav_end_s]])
-    return float(np.max(np.diff(edges)))
+    return longest_gap(t_s, nav_start_s, nav_end_s)[0]
 
 
 def differences(a, b):

@@ -5,18 +5,25 @@ no final position, no scenario; the log is copied byte for byte.
     imu.txt     the run's log (imu.txt, or imu-NAME.txt with sensor errors, renamed)
     start.txt   start point, alignment time, start of navigation and log rate, with units,
                 in Russian and English (``key = value  # meaning``)
-    README.txt  the task with the manual's section and equation numbers, in Russian and English
+    README.txt  the task with the manual's section and equation numbers, each equation named,
+                in Russian and English
+    algorithms.md, conventions.md  the project's docs/ of the same names, as they are (the
+                equations written out; frames and signs)
 """
 
 from pathlib import Path
 
 from ins_sim.exceptions import InputError, named
-from ins_sim.files import atomic, imu_log, runs
+from ins_sim.files import atomic, imu_log, packaged, runs
 from ins_sim.files.bounded import open_error
+from ins_sim.files.start_file import format_start
 from ins_sim.inputs import run as run_input
 from ins_sim.nav.navigator import alignment_samples
 
-HANDOUT_FILES = ("imu.txt", "start.txt", "README.txt")
+HANDOUT_FILES = ("imu.txt", "start.txt", "README.txt", "algorithms.md", "conventions.md")
+DOCS = HANDOUT_FILES[3:]
+"""The project's docs a hand-out carries as they are (docs/algorithms.md writes the equations
+out, docs/conventions.md its frames and signs)."""
 
 README_RU = """\
 Компьютерный практикум «Определение траектории по показаниям инерциальных датчиков»
@@ -25,7 +32,22 @@ README_RU = """\
   imu.txt    показания инерциальных датчиков (раздел 4.2 пособия): первая строка — заголовок,
              далее t (с), ω_z1, ω_z2, ω_z3 (°/с) — абсолютная угловая скорость, f_z1, f_z2, f_z3
              (м/с²) — удельная сила, в приборных осях; строка i — средние значения на [t_i, t_i+1].
-  start.txt  точка старта, время начальной выставки, начало навигации, частота записи.
+  start.txt  точка старта, время начальной выставки, начало навигации, частота записи:
+             строки «ключ = число» под комментариями «#» (lat_deg, lon_deg, alt_m, align_s,
+             nav_start_s, rate_hz); `ins-sim navigate ПАПКА/` читает его сам.
+  algorithms.md, conventions.md  уравнения метода, выписанные полностью, и системы координат,
+             знаки углов (документация проекта, на английском).
+
+Уравнения пособия (выписаны в algorithms.md: разделы «The Earth model», «Alignment»,
+«The navigator, method manual»)
+  2.1   нормальная сила тяжести g(φ, h);     2.3   углы ψ, θ, γ из матрицы ориентации L
+  3.1   выставка: ũ = L(0) u_x, f̃ = L(0) f_x в покое;  3.2  вертикаль L·3 = f̃ / |f̃|
+  3.3   Север L·2 по угловой скорости Земли; Восток L·1 = L·2 × L·3
+  3.4, 3.5  уравнения Пуассона для A_z (приборные оси) и A_x (географические оси)
+  3.6   угловая скорость Ω географических осей относительно Земли;  3.7  радиусы R_E, R_N
+  3.12  шаг матрицы ориентации: A ← exp(hat(ω) Δt) A
+  3.14  уравнение скорости (кориолисово ускорение, сила тяжести, удельная сила L^T f)
+  3.15  производные широты, долготы и высоты
 
 Задание
   1. Начальная выставка (раздел 3.2, формулы 3.1–3.3) по первым {align_s:g} с записи, пока самолёт
@@ -41,6 +63,7 @@ README_RU = """\
      и, по желанию, ещё V_E, V_N, V_U (м/с), ψ, θ, γ (°; курс ψ отсчитывается к Западу, раздел 2).
      Первая строка навигации — точка старта в момент t = {nav_start_s:.2f} с.
   4. Траекторию сравнят с исходной траекторией полёта и с решением по методу пособия (раздел 4).
+     Перед сдачей проверьте формат и охват файла: ins-sim check ПАПКА/ МОЯ_ТРАЕКТОРИЯ.txt
 """
 
 README_EN = """\
@@ -50,7 +73,22 @@ Files
   imu.txt    the inertial sensor readings (the manual's section 4.2): a header line, then t (s),
              the absolute angular rate omega_z1, omega_z2, omega_z3 (deg/s) and the specific force
              f_z1, f_z2, f_z3 (m/s^2) in instrument axes; line i holds the means over [t_i, t_i+1].
-  start.txt  the start point, the alignment time, the start of navigation, the log's rate.
+  start.txt  the start point, the alignment time, the start of navigation, the log's rate:
+             "key = number" lines under "#" comments (lat_deg, lon_deg, alt_m, align_s,
+             nav_start_s, rate_hz); `ins-sim navigate FOLDER/` reads it itself.
+  algorithms.md, conventions.md  the method's equations written out, and the frames and the
+             signs of the angles (the project's documentation).
+
+The manual's equations (written out in algorithms.md: sections "The Earth model",
+"Alignment", "The navigator, method manual")
+  2.1   normal gravity g(phi, h);            2.3   the angles psi, theta, gamma from L
+  3.1   alignment: u~ = L(0) u_x, f~ = L(0) f_x at rest;  3.2  the vertical L.3 = f~ / |f~|
+  3.3   North L.2 from the Earth rate; East L.1 = L.2 x L.3
+  3.4, 3.5  Poisson's equations of A_z (instrument axes) and A_x (geographic axes)
+  3.6   the rate Omega of the geographic axes relative to the Earth;  3.7  the radii R_E, R_N
+  3.12  the attitude matrix's step: A <- exp(hat(omega) dt) A
+  3.14  the velocity equation (Coriolis, gravity, the specific force L^T f)
+  3.15  the rates of latitude, longitude and height
 
 Task
   1. Initial alignment (section 3.2, eqs. 3.1-3.3) on the first {align_s:g} s of the log, while the
@@ -68,23 +106,8 @@ Task
      toward West, section 2). The first row of navigation is the start point at
      t = {nav_start_s:.2f} s.
   4. The trajectory is compared with the flown trajectory and with a solution by the manual's
-     method (section 4).
-"""
-
-START_TEXT = """\
-# Точка старта и начальная выставка / Start point and initial alignment
-# широта φ0, ° / latitude phi0, deg (geodetic, WGS-84)
-lat_deg = {lat_deg:.10f}
-# долгота λ0, ° / longitude lambda0, deg
-lon_deg = {lon_deg:.10f}
-# высота h0 над эллипсоидом WGS-84, м / height h0 above the WGS-84 ellipsoid, m
-alt_m = {alt_m:.4f}
-# время выставки, с (первые с записи) / alignment time, s (the first seconds of the log)
-align_s = {align_s:g}
-# начало навигации (конец выставки), с / navigation starts (the alignment ends), s
-nav_start_s = {nav_start_s:.4f}
-# частота записи, Гц / the log's rate, Hz
-rate_hz = {rate_hz:g}
+     method (section 4). Before handing it in, check its format and coverage:
+     ins-sim check FOLDER/ MY_TRAJECTORY.txt
 """
 
 
@@ -143,9 +166,19 @@ def handout_files(run_dir, imu=None, variant=None):
     readme = README_RU.format(**numbers, **named) + "\n" + README_EN.format(**numbers, **named)
     return {
         HANDOUT_FILES[0]: log_bytes,
-        HANDOUT_FILES[1]: START_TEXT.format(**numbers).encode("utf-8"),
+        HANDOUT_FILES[1]: format_start(numbers),
         HANDOUT_FILES[2]: readme.encode("utf-8"),
+        **{name: doc_bytes(name) for name in DOCS},
     }
+
+
+def doc_bytes(name):
+    """The bytes of the project's docs/NAME (files.packaged: shipped in the wheel)."""
+    path = packaged.folder("docs") / name
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise open_error(path, exc) from None
 
 
 def is_handout_dir(path):

@@ -4,7 +4,6 @@ targets; ``export`` writes KML and GPX that independent readers (xml.etree, gpxp
 the truth and the navigated track."""
 
 import json
-import math
 import shutil
 import xml.etree.ElementTree as ET
 from datetime import UTC, datetime
@@ -17,10 +16,12 @@ from flights import SCENARIOS, flown
 
 from ins_sim import cli
 from ins_sim.files import tables
+from ins_sim.nav import geoid
 
 pytestmark = pytest.mark.xdist_group("takeoff")
 KML = "{http://www.opengis.net/kml/2.2}"
 GPX = "{http://www.topografix.com/GPX/1/1}"
+GX = "{http://www.google.com/kml/ext/2.2}"
 WGS84_A_M, WGS84_E2 = 6378137.0, 6.69437999014e-3
 ON_TRACK_M = 1.0
 """The issue's bound: every exported point within 1 m of its track, heights within 1 m."""
@@ -92,9 +93,11 @@ def test_navigate_reports_the_takeoff(navigated, capsys):
     assert (run / "report.png").stat().st_size > 50_000
 
 
-def test_export_kml_lies_on_the_tracks(navigated, tmp_path):
-    """Every LineString point within 1 m of a sample of its track (horizontally and in height),
-    the first and last samples among them, and the full track within 1 m of the line."""
+def test_export_kml_tracks_play_in_time_on_the_tracks(navigated, tmp_path):
+    """Each track a gx:Track: its whens are EPOCH + the samples' times (increasing, the first
+    and last samples among them, one a second), each gx:coord within 1 m of its sample
+    horizontally, its height the sample's above the ellipsoid less the EGM96 undulation (about
+    15 m there), altitudeMode absolute, the geoid named in the file."""
     run = navigated
     if not (run / "nav.csv").exists():
         assert cli.main(["navigate", str(run), "--gravity", "jsbsim", "--no-report"]) == 0
@@ -102,32 +105,36 @@ def test_export_kml_lies_on_the_tracks(navigated, tmp_path):
     assert cli.main(["export", str(run), "--kml", str(out)]) == 0
     root = ET.parse(out).getroot()
     assert root.tag == f"{KML}kml"
+    assert "EGM96 geoid" in root.find(f"{KML}Document/{KML}description").text
     placemarks = {p.find(f"{KML}name").text: p for p in root.iter(f"{KML}Placemark")}
     assert {"truth", "navigation", "start", "lift-off", "end, truth"} <= set(placemarks)
     styles = {s.get("id"): s for s in root.iter(f"{KML}Style")}
     colours = {s.find(f"{KML}LineStyle/{KML}color").text for s in styles.values()}
     assert len(colours) == 2  # two styled lines, told apart
+    epoch = datetime(2000, 1, 1, tzinfo=UTC)
     for label, csv in (("truth", "truth.csv"), ("navigation", "nav.csv")):
         placemark = placemarks[label]
         assert placemark.find(f"{KML}styleUrl").text.lstrip("#") in styles
-        line = placemark.find(f"{KML}LineString")
-        assert line.find(f"{KML}altitudeMode").text == "absolute"
+        assert placemark.find(f"{KML}LineString") is None
+        track_xml = placemark.find(f"{GX}Track")
+        assert track_xml.find(f"{KML}altitudeMode").text == "absolute"
+        whens = [datetime.fromisoformat(w.text) for w in track_xml.findall(f"{KML}when")]
         coords = np.array(
-            [[float(v) for v in c.split(",")] for c in line.find(f"{KML}coordinates").text.split()]
+            [[float(v) for v in c.text.split()] for c in track_xml.findall(f"{GX}coord")]
         )
+        assert len(whens) == len(coords)
+        t = np.array([(w - epoch).total_seconds() for w in whens])
+        assert np.all(np.diff(t) > 0), label
         track = tables.read_csv(run / csv)
-        lat, lon, alt = (track[c].to_numpy() for c in ("lat_deg", "lon_deg", "alt_m"))
-        near = []
-        for lo, la, _ in coords:  # each point's nearest sample, horizontally
-            n, e = local_m(lat, lon, la, lo)
-            near.append(int(np.argmin(np.hypot(n, e))))
-        near = np.array(near)
-        n, e = local_m(coords[:, 1], coords[:, 0], lat[near], lon[near])
+        assert t[0] == pytest.approx(track["t_s"].iloc[0], abs=1e-6)
+        assert t[-1] == pytest.approx(track["t_s"].iloc[-1], abs=1e-6)
+        row = np.searchsorted(track["t_s"].to_numpy(), t - 1e-6)
+        lat, lon, alt = (track[c].to_numpy()[row] for c in ("lat_deg", "lon_deg", "alt_m"))
+        n, e = local_m(coords[:, 1], coords[:, 0], lat, lon)
         assert np.max(np.hypot(n, e)) < ON_TRACK_M, label
-        assert np.max(np.abs(coords[:, 2] - alt[near])) < ON_TRACK_M, label
-        for point, sample in ((coords[0], 0), (coords[-1], -1)):  # start and end included
-            n, e = local_m(point[1], point[0], lat[sample], lon[sample])
-            assert math.hypot(n, e) < ON_TRACK_M and abs(point[2] - alt[sample]) < ON_TRACK_M
+        undulation = geoid.undulation_m(lat, lon)
+        assert np.all((undulation > 14.0) & (undulation < 16.0))
+        assert np.max(np.abs(coords[:, 2] - (alt - undulation))) < 0.006, label  # cm rounding
         duration_s = track["t_s"].iloc[-1] - track["t_s"].iloc[0]
         assert duration_s + 1 <= len(coords) <= duration_s + 3, label  # one a second, sane
 
@@ -158,7 +165,10 @@ def test_export_gpx_tracks_have_times_and_heights(navigated, tmp_path):
         )
         assert np.max(np.hypot(n, e)) < ON_TRACK_M, label
         heights = np.array([p.elevation for p in pts])
-        assert np.max(np.abs(heights - track["alt_m"].to_numpy()[row])) < ON_TRACK_M, label
+        above_geoid = track["alt_m"].to_numpy()[row] - geoid.undulation_m(
+            track["lat_deg"].to_numpy()[row], track["lon_deg"].to_numpy()[row]
+        )
+        assert np.max(np.abs(heights - above_geoid)) < 0.006, label  # ele above the geoid
         full = (track["t_s"].to_numpy(), track["lat_deg"].to_numpy(), track["lon_deg"].to_numpy())
         line = (t, np.array([p.latitude for p in pts]), np.array([p.longitude for p in pts]))
         assert distance_to_polyline_m(full, line) < ON_TRACK_M, label

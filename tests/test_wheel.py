@@ -88,6 +88,7 @@ def test_the_wheel_holds_every_subpackage_and_the_data(installed):
     assert len(data) >= 7
     assert "ins_sim/practicum/criteria.yaml" in names
     assert {"ins_sim/docs/algorithms.md", "ins_sim/docs/conventions.md"} <= names  # a hand-out's
+    assert "ins_sim/nav/egm96-1deg.npy" in names  # the geoid of exported heights
 
 
 def _read_only(package):

@@ -67,6 +67,57 @@ def test_the_fit_recovers_random_walk_and_bias_instability():
         sigma = GYRO_BI_DPH if gyro else ACCEL_BI_MPS2
         assert fit.white == pytest.approx(white, rel=0.10), channel
         assert fit.markov_sigma == pytest.approx(sigma, rel=0.10), channel
+        assert fit.detected == {"quantum": False, "white": True, "markov": True, "walk": False}
+
+
+def white_noise_fits(records, monkeypatch=None, detection_se=None):
+    """The fits of ``records`` channels of 10 min of white noise alone (ARW 0.125 deg/sqrt(h)
+    in deg/h), with allan_fit.DETECTION_SE replaced by ``detection_se`` when given."""
+    if detection_se is not None:
+        monkeypatch.setattr(allan_fit, "DETECTION_SE", detection_se)
+    n = int(600 * RATE_HZ)
+    rng = np.random.default_rng(8)
+    y = rng.standard_normal((n, records)) * ARW_DPRH * 60.0 * np.sqrt(RATE_HZ)
+    curve = allan_fit.measure(y, 1.0 / RATE_HZ)
+    return [allan_fit.fit(curve, k, 1.0 / RATE_HZ, n / RATE_HZ) for k in range(records)]
+
+
+def test_white_noise_alone_fits_no_other_term(monkeypatch):
+    """A Monte Carlo of 10 records of white noise: every fit detects the white term (within
+    5 % of the truth) and no other. Keeping every term the least squares finds (a detection
+    bound of 0 standard errors, as before) reports spurious terms in most records."""
+    fits = white_noise_fits(10)
+    for fit in fits:
+        assert fit.detected == {"quantum": False, "white": True, "markov": False, "walk": False}
+        assert fit.white == pytest.approx(ARW_DPRH * 60.0, rel=0.05)
+        assert fit.markov_time_s is None and fit.markov_sigma == fit.quantum == fit.walk == 0.0
+    kept = white_noise_fits(10, monkeypatch, detection_se=0.0)
+    spurious = sum(any(f.detected[t] for t in ("quantum", "markov", "walk")) for f in kept)
+    assert spurious >= 5
+
+
+def test_quantisation_and_rate_random_walk_are_detected():
+    """Gyro quantisation and accelerometer rate random walk that the settings have are found
+    (within 10 %), and the terms they do not have are not detected."""
+    n = int(1800 * RATE_HZ)
+    zero = np.zeros((n, 3))
+    log = ImuLog(np.arange(n) / RATE_HZ, zero, zero.copy())
+    quantum_rad, rrw_mps2rh = 1e-5, 1e-3
+    errors = SensorErrors(
+        gyro_arw_dprh=(ARW_DPRH,) * 3,
+        gyro_quantum_rad=(quantum_rad,) * 3,
+        accel_vrw_mpsrh=(VRW_MPSRH,) * 3,
+        accel_rrw_mps2rh=(rrw_mps2rh,) * 3,
+    )
+    out = corrupt_log(log, errors, seed=5)
+    curve = allan_fit.measure(np.column_stack([out.omega_dps * 3600.0, out.f_mps2]), 0.01)
+    gyro = allan_fit.fit(curve, 0, 1.0 / RATE_HZ, n / RATE_HZ)
+    accel = allan_fit.fit(curve, 3, 1.0 / RATE_HZ, n / RATE_HZ)
+    assert gyro.detected == {"quantum": True, "white": True, "markov": False, "walk": False}
+    assert accel.detected == {"quantum": False, "white": True, "markov": False, "walk": True}
+    # the quantum in deg/h s (rad -> deg -> deg/h), the walk in m/s^2/sqrt(s) (1/60 per sqrt(h))
+    assert gyro.quantum == pytest.approx(np.degrees(quantum_rad) * 3600.0, rel=0.10)
+    assert accel.walk == pytest.approx(rrw_mps2rh / 60.0, rel=0.10)
 
 
 def test_the_command_writes_the_curve_and_the_table(tmp_path, capsys):
@@ -96,7 +147,18 @@ def test_the_command_writes_the_curve_and_the_table(tmp_path, capsys):
     assert fits[0]["white_fitted"] == pytest.approx(ARW_DPRH, rel=0.05)
     assert fits[3]["white_fitted"] == pytest.approx(VRW_MPSRH, rel=0.05)
     assert fits[0]["white_settings"] == ARW_DPRH
-    assert "gyro z1" in capsys.readouterr().out
+    assert fits[0]["markov_sigma_fitted"] is None and fits[3]["walk_fitted"] is None
+    lines = capsys.readouterr().out.splitlines()
+    row = {
+        tuple(line.split()[:3]): line.split()[3:]
+        for line in lines
+        if line.startswith(("gyro", "accel"))
+    }
+    assert row[("gyro", "z1", "white")][0] == "deg/sqrt(h)"
+    assert float(row[("gyro", "z1", "white")][1]) == pytest.approx(ARW_DPRH, rel=0.05)
+    assert row[("gyro", "z1", "markov_sigma")] == ["deg/h", "not", "detected", "0"]
+    assert row[("accel", "z1", "walk")] == ["m/s^2/sqrt(h)", "not", "detected", "0"]
+    assert lines[-2].startswith("not detected: the fitted term lies within 4 standard errors")
 
 
 def test_a_log_without_its_settings_is_one_line(tmp_path, capsys):

@@ -20,6 +20,20 @@ about 0.62 sigma_m near tau = 1.9 T: the bias-instability hump), and the random 
 the four coefficients (each point weighted by 1/d^2 on the relative residual), exact by trying
 every subset of active coefficients; the T of the smallest residual wins, refined on a finer
 grid between its neighbours.
+
+A term the data do not support is "not detected": one whose fitted coefficient lies within
+DETECTION_SE standard errors of zero (its confidence interval reaches zero). The standard
+errors are those of weighted least squares, (J^T J)^-1 s^2 (Bar-Shalom, Li and Kirubarajan
+2001, section 3.4), J the weighted design of the active coefficients (with the derivative in
+ln T of the Markov term's when it is active, T being fitted too), s^2 the larger of the
+residuals' mean square and RESIDUAL_VARIANCE, the variance a point's weighted relative residual
+has when the curve is off by its confidence half-width d (the variance's relative error 2d,
+weighted by 1/d). The weakest undetected term is dropped and the rest fitted again, until
+every remaining term is detected. Neighbouring points of the curve are correlated (the
+overlapping clusters share samples), so the errors are not independent and the bound is set
+wider than a normal law would ask: in a Monte Carlo of white noise alone (60 records of 30 min
+at 100 Hz, one fit each), a spurious quantisation term passed 2 standard errors in 8 % of the
+records, 3 in 2 % and 4 in none; tests/test_allan.py checks that none does in other records.
 """
 
 import itertools
@@ -37,6 +51,12 @@ TIME_GRID = 48
 REFINE = 17
 """Correlation times tried between the best grid time's neighbours."""
 TERMS = ("quantum", "white", "markov", "walk")
+DETECTION_SE = 4.0
+"""A fitted coefficient within this many standard errors of zero is not detected."""
+RESIDUAL_VARIANCE = 4.0
+"""Variance of a point's weighted relative residual when the curve is off by d (module doc)."""
+LN_STEP = 1e-4
+"""Step in ln T of the Markov term's numerical derivative."""
 
 
 def cluster_sizes(n_samples):
@@ -77,12 +97,13 @@ def model_deviation(coefficients, time_s, tau_s):
     return np.sqrt(basis(tau_s, time_s) @ np.asarray(coefficients, dtype=float))
 
 
-def _nonnegative_fit(a, b):
-    """argmin |a x - b| over x >= 0 for few columns: the best unconstrained fit on each subset
-    of columns whose solution is non-negative (exact for a convex problem)."""
+def _nonnegative_fit(a, b, allowed):
+    """argmin |a x - b| over x >= 0 with x zero outside the columns ``allowed``: the best
+    unconstrained fit on each subset of those columns whose solution is non-negative (exact for
+    a convex problem)."""
     best, best_x = np.inf, np.zeros(a.shape[1])
-    for size in range(1, a.shape[1] + 1):
-        for subset in itertools.combinations(range(a.shape[1]), size):
+    for size in range(1, len(allowed) + 1):
+        for subset in itertools.combinations(allowed, size):
             x_sub, *_ = np.linalg.lstsq(a[:, subset], b, rcond=None)
             if np.any(x_sub < 0.0):
                 continue
@@ -98,45 +119,90 @@ def _nonnegative_fit(a, b):
 class Fit:
     """Fitted terms of one channel, in the channel's units: q (quantum of the increment, units
     times s), N (units sqrt(s)), sigma_m (units), T (s, None without a Markov term), K (units
-    per sqrt(s))."""
+    per sqrt(s)); ``detected``, a fit's {term of TERMS: detected} (None for settings)."""
 
     quantum: float
     white: float
     markov_sigma: float
     markov_time_s: float | None
     walk: float
+    detected: dict | None = None
 
     @property
     def coefficients(self):
         return (self.quantum**2, self.white**2, self.markov_sigma**2, self.walk**2)
 
 
-def fit(curve, channel, dt_s, duration_s):
-    """Fit the model to one channel of a Curve (the module's docstring)."""
-    measured = curve.adev[:, channel] ** 2
+def _weighted(curve, channel, time_s):
+    """(design, weights): the basis at time_s divided by the measured variance, each row
+    weighted by 1/d, and the weights 1/d (the fit's relative residuals)."""
     weight = 1.0 / curve.half_width
-    times = np.logspace(np.log10(2.0 * dt_s), np.log10(duration_s / 3.0), TIME_GRID)
+    measured = curve.adev[:, channel] ** 2
+    return basis(curve.tau_s, time_s) / measured[:, None] * weight[:, None], weight
+
+
+def _fit_with(curve, channel, times, allowed):
+    """(coefficients, T, residual) of the best fit over the correlation times ``times`` (and
+    none), refined between the best's neighbours, with the columns ``allowed``."""
     best = (np.inf, None, None)
     for time_s in (None, *times):
-        a = basis(curve.tau_s, time_s) / measured[:, None] * weight[:, None]
-        x, residual = _nonnegative_fit(a, weight)
+        if time_s is not None and 2 not in allowed:
+            break
+        a, weight = _weighted(curve, channel, time_s)
+        x, residual = _nonnegative_fit(a, weight, allowed)
         if residual < best[0]:
             best = (residual, x, time_s)
     if best[2] is not None:  # refine T between the neighbours of the best on the grid
         k = int(np.searchsorted(times, best[2]))
-        low, high = times[max(k - 1, 0)], times[min(k + 1, TIME_GRID - 1)]
+        low, high = times[max(k - 1, 0)], times[min(k + 1, len(times) - 1)]
         for time_s in np.logspace(np.log10(low), np.log10(high), REFINE):
-            a = basis(curve.tau_s, time_s) / measured[:, None] * weight[:, None]
-            x, residual = _nonnegative_fit(a, weight)
+            a, weight = _weighted(curve, channel, time_s)
+            x, residual = _nonnegative_fit(a, weight, allowed)
             if residual < best[0]:
                 best = (residual, x, time_s)
-    _, x, time_s = best
-    if x[2] == 0.0:
-        time_s = None
+    residual, x, time_s = best
+    return x, (time_s if x[2] > 0.0 else None), residual
+
+
+def standard_errors(curve, channel, x, time_s):
+    """The standard error of each coefficient of TERMS (module doc), NaN for those not
+    active (zero)."""
+    a, weight = _weighted(curve, channel, time_s)
+    active = np.flatnonzero(x > 0.0)
+    columns = [a[:, active]]
+    if time_s is not None and x[2] > 0.0:
+        tau = curve.tau_s
+        up = markov_deviation(1.0, time_s * np.exp(LN_STEP), tau) ** 2
+        down = markov_deviation(1.0, time_s * np.exp(-LN_STEP), tau) ** 2
+        d_variance = x[2] * (up - down) / (2.0 * LN_STEP)
+        columns.append((d_variance / curve.adev[:, channel] ** 2 * weight)[:, None])
+    design = np.column_stack(columns)
+    residual = a @ x - weight
+    dof = max(len(weight) - design.shape[1], 1)
+    scale = max(RESIDUAL_VARIANCE, float(residual @ residual) / dof)
+    covariance = scale * np.linalg.pinv(design.T @ design)
+    out = np.full(len(TERMS), np.nan)
+    out[active] = np.sqrt(np.diag(covariance)[: len(active)])
+    return out
+
+
+def fit(curve, channel, dt_s, duration_s):
+    """Fit the model to one channel of a Curve, dropping the terms not detected (the
+    module's docstring)."""
+    times = np.logspace(np.log10(2.0 * dt_s), np.log10(duration_s / 3.0), TIME_GRID)
+    allowed = list(range(len(TERMS)))
+    while True:
+        x, time_s, _ = _fit_with(curve, channel, times, allowed)
+        errors = standard_errors(curve, channel, x, time_s)
+        weak = [k for k in np.flatnonzero(x > 0.0) if x[k] <= DETECTION_SE * errors[k]]
+        if not weak:
+            break
+        allowed.remove(min(weak, key=lambda k: x[k] / errors[k]))
     return Fit(
         quantum=float(np.sqrt(x[0])),
         white=float(np.sqrt(x[1])),
         markov_sigma=float(np.sqrt(x[2])),
         markov_time_s=None if time_s is None else float(time_s),
         walk=float(np.sqrt(x[3])),
+        detected={term: bool(x[k] > 0.0) for k, term in enumerate(TERMS)},
     )

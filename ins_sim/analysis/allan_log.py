@@ -87,15 +87,33 @@ UNITS = {
     },
 }
 
+
+def term_unit(channel, term):
+    """The unit of a term of TERM_NAMES of a channel of CHANNELS (the data sheets')."""
+    return UNITS[channel.split()[0]].get(term, "s")
+
+
 TERM_NAMES = ("white", "markov_sigma", "markov_time_s", "walk", "quantum")
 """The fitted terms of each channel, in the data sheets' units (in_sheet_units)."""
+FIT_TERM = {
+    "white": "white",
+    "markov_sigma": "markov",
+    "markov_time_s": "markov",
+    "walk": "walk",
+    "quantum": "quantum",
+}
+"""The allan_fit.TERMS entry each of TERM_NAMES belongs to."""
+NOT_DETECTED = "not detected"
+"""How a fitted term the data do not support is shown (allan_fit.DETECTION_SE); None in the
+rows and null in allan.json."""
 
 
 @dataclass(frozen=True)
 class LogFit:
     """The Allan analysis of a log: the measured curve (allan_fit.measure), the fitted and the
-    settings' terms of each channel (rows: {channel, TERM_fitted, TERM_settings}), the settings'
-    model curve of each channel, the settings as Fits, and the stationary samples used."""
+    settings' terms of each channel (rows: {channel, TERM_fitted, TERM_settings}; TERM_fitted
+    None for a term not detected), the settings' model curve of each channel, the settings as
+    Fits, and the stationary samples used."""
 
     curve: object
     rows: list
@@ -128,7 +146,7 @@ def fit_log(ideal, corrupted, errors, rate_hz):
         row = {"channel": channel}
         got, want = in_sheet_units(channel, fitted), in_sheet_units(channel, preset)
         for term in TERM_NAMES:
-            row[f"{term}_fitted"] = got[term]
+            row[f"{term}_fitted"] = got[term] if fitted.detected[FIT_TERM[term]] else None
             row[f"{term}_settings"] = want[term]
         rows.append(row)
     return LogFit(curve, rows, models, presets, n)

@@ -8,12 +8,22 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ins_sim.analysis.allan_log import CHANNELS, MIN_STATIONARY_S, UNITS, fit_log
+from ins_sim.analysis.allan_fit import DETECTION_SE
+from ins_sim.analysis.allan_log import (
+    CHANNELS,
+    MIN_STATIONARY_S,
+    NOT_DETECTED,
+    TERM_NAMES,
+    UNITS,
+    fit_log,
+    term_unit,
+)
 from ins_sim.app.outcome import Outcome, wrote_line
 from ins_sim.exceptions import InputError, Parameter
 from ins_sim.files import atomic, checks, imu_log, runs, tables
 from ins_sim.inputs import run as run_input
 from ins_sim.report import allan_page, plots
+from ins_sim.report.text import text_table
 from ins_sim.sensors.error_model import errors_from_mapping
 
 CSV_DECIMALS = 12
@@ -77,6 +87,8 @@ def allan(run_dir, imu, out=None):
         "imu": file_name,
         "stationary_s": fit.samples * dt_s,
         "units": UNITS,
+        "not_detected": f"null: the fitted term lies within {DETECTION_SE:g} standard errors "
+        "of zero",
         "fits": fit.rows,
     }
     out_dir = Path(out) if out is not None else run_dir / f"allan-{name}"
@@ -109,5 +121,30 @@ def run(run_dir=None, *, imu, out=None):
     """The ``allan`` command: allan() of the run (default: the newest) and its fit table."""
     run_dir = runs.latest_run() if run_dir is None else run_dir
     table, written = allan(run_dir, imu, out=out)
-    shown = table.to_string(index=False, float_format=lambda x: f"{x:.4g}")
-    return Outcome([*shown.split("\n"), wrote_line(written)], written)
+    return Outcome([*fit_lines(table), wrote_line(written)], written)
+
+
+def fit_lines(table):
+    """The printed table of the fitted terms against the settings, a line per channel and
+    term with its unit; a term the data do not support is NOT_DETECTED."""
+
+    def shown(value, missing):
+        return missing if value is None or value != value else f"{value:.4g}"
+
+    rows = [
+        [
+            row["channel"],
+            term,
+            term_unit(row["channel"], term),
+            shown(row[f"{term}_fitted"], NOT_DETECTED),
+            shown(row[f"{term}_settings"], "none"),
+        ]
+        for row in table.to_dict("records")
+        for term in TERM_NAMES
+    ]
+    header = ["channel", "term", "unit", "fitted", "settings"]
+    note = (
+        f"{NOT_DETECTED}: the fitted term lies within {DETECTION_SE:g} standard errors of zero "
+        "(docs/montecarlo.md)"
+    )
+    return [*text_table(header, rows, left_columns=3), note]

@@ -5,7 +5,7 @@ one by one, and the table of fitted terms against the settings."""
 import numpy as np
 
 from ins_sim.analysis import allan_fit
-from ins_sim.analysis.allan_log import CHANNELS, TERM_NAMES, UNITS
+from ins_sim.analysis.allan_log import CHANNELS, NOT_DETECTED, TERM_NAMES, term_unit
 from ins_sim.report import page, plots
 
 TERM_LABELS = {
@@ -88,8 +88,8 @@ def html_page(fit, title, png, ideal_name, dt_s):
         [
             row["channel"],
             term,
-            UNITS[row["channel"].split()[0]].get(term, "s"),
-            _shown(row[f"{term}_fitted"]),
+            term_unit(row["channel"], term),
+            _shown(row[f"{term}_fitted"], NOT_DETECTED),
             _shown(row[f"{term}_settings"]),
         ]
         for row in fit.rows
@@ -103,7 +103,9 @@ def html_page(fit, title, png, ideal_name, dt_s):
                 f"<p>The sensor errors alone (the log minus {ideal_name}) over the first "
                 f"{fit.samples * dt_s:g} s at rest; white: angle or velocity random walk, markov: "
                 "the Gauss-Markov bias instability and its correlation time, walk: rate random "
-                "walk (docs/montecarlo.md, 'Allan deviation of a log').</p>"
+                "walk (docs/montecarlo.md, 'Allan deviation of a log'); "
+                f"{NOT_DETECTED}: the fitted term lies within {allan_fit.DETECTION_SE:g} "
+                "standard errors of zero, a term the data do not support.</p>"
                 + page.html_table(header, html_rows, numeric_from=3),
             ),
             ("Allan deviation", page.img(png, title)),
@@ -111,5 +113,5 @@ def html_page(fit, title, png, ideal_name, dt_s):
     )
 
 
-def _shown(x):
-    return "none" if x is None else f"{x:.4g}"
+def _shown(x, missing="none"):
+    return missing if x is None else f"{x:.4g}"

@@ -44,33 +44,194 @@ def _cross(a1, a2, a3, b1, b2, b3):
     return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
 
 
+STEP_STATE = 19
+"""Length of the step's scalar state (``precise_step``): 0-2 latitude, longitude (rad),
+height (m); 3-5 velocity East, North, Up (m/s); 6-11 the latitude, height, velocity and
+interval of the step before (for the middle of the interval); 12-14 and 15-17 the angle and
+velocity increments of the sample before (coning and sculling slopes); 18 the baro loop's
+vertical-acceleration estimate. With the attitude pair A_z, A_x it is all the navigator
+carries from one step to the next."""
+
+
+def start_state(lat0_rad, lon0_rad, alt0_m, v0_enu_mps, before):
+    """The step state (STEP_STATE,) at the first sample: the position and velocity, the
+    middle-of-interval history equal to them (interval 1 s, unused at the first step), and the
+    increments of the sample ``before`` (7,): omega (rad/s), f (m/s^2), its interval (s)."""
+    state = np.zeros(STEP_STATE)
+    state[0:3] = lat0_rad, lon0_rad, alt0_m
+    state[3:6] = v0_enu_mps
+    state[6:8] = lat0_rad, alt0_m
+    state[8:11] = v0_enu_mps
+    state[11] = 1.0
+    state[12:15] = np.asarray(before[0:3]) * before[6]
+    state[15:18] = np.asarray(before[3:6]) * before[6]
+    return state
+
+
+@njit(cache=True)
+def attitude_into(a_z, a_x, L):
+    """L = A_z A_x^T (eq. 3.5's product), written into L."""
+    for r in range(3):
+        for k in range(3):
+            L[r, k] = a_z[r, 0] * a_x[k, 0] + a_z[r, 1] * a_x[k, 1] + a_z[r, 2] * a_x[k, 2]
+
+
+@njit(cache=True)
+def precise_step(
+    state,
+    a_z,
+    a_x,
+    L,
+    rot,
+    tmp,
+    a1,
+    a2,
+    a3,
+    w1,
+    w2,
+    w3,
+    n1,
+    n2,
+    n3,
+    m1,
+    m2,
+    m3,
+    lookahead,
+    h,
+    weight,
+    gravity_model,
+    aided,
+    altimeter_m,
+    k1,
+    k2,
+    k3,
+):
+    """One step of the precise method from t_i to t_{i+1} = t_i + h, in place.
+
+    state (STEP_STATE,), a_z, a_x (3, 3): the navigator's state at t_i, L = A_z A_x^T at t_i
+    (attitude_into); rot, tmp: (3, 3) scratch. a (rad), w (m/s): the angle and velocity
+    increments of sample i; n, m those of sample i + 1, used for the central slopes when
+    ``lookahead``. weight: of the coning and sculling terms (CONING, or 0 for exact
+    increments). With ``aided`` the baro loop's gains k1, k2, k3 mix in the altimeter height
+    ``altimeter_m`` at t_i (nav.vertical).
+    """
+    lat, lon, alt = state[0], state[1], state[2]
+    v1, v2, v3 = state[3], state[4], state[5]
+    lat_p, alt_p, v1_p, v2_p, v3_p, h_p = (
+        state[6],
+        state[7],
+        state[8],
+        state[9],
+        state[10],
+        state[11],
+    )
+    pa1, pa2, pa3 = state[12], state[13], state[14]
+    pw1, pw2, pw3 = state[15], state[16], state[17]
+    bias_estimate = state[18]
+    u = EARTH_RATE_RADPS
+    if lookahead:
+        sa1 = 0.5 * (n1 - pa1)
+        sa2 = 0.5 * (n2 - pa2)
+        sa3 = 0.5 * (n3 - pa3)
+        sw1 = 0.5 * (m1 - pw1)
+        sw2 = 0.5 * (m2 - pw2)
+        sw3 = 0.5 * (m3 - pw3)
+    else:
+        sa1, sa2, sa3 = a1 - pa1, a2 - pa2, a3 - pa3
+        sw1, sw2, sw3 = w1 - pw1, w2 - pw2, w3 - pw3
+    # coning: phi = a + a x (slope of a) / 12, equal to (a_prev x a)/12 for the backward slope
+    c1, c2, c3 = _cross(a1, a2, a3, sa1, sa2, sa3)
+    phi1, phi2, phi3 = a1 + weight * c1, a2 + weight * c2, a3 + weight * c3
+    # velocity increment in the instrument axes of t_i: rotation and sculling corrections
+    r1, r2, r3 = _cross(a1, a2, a3, w1, w2, w3)
+    s1, s2, s3 = _cross(a1, a2, a3, sw1, sw2, sw3)
+    q1, q2, q3 = _cross(w1, w2, w3, sa1, sa2, sa3)
+    b1 = w1 + 0.5 * r1 + weight * (s1 + q1)
+    b2 = w2 + 0.5 * r2 + weight * (s2 + q2)
+    b3 = w3 + 0.5 * r3 + weight * (s3 + q3)
+    # the middle of the interval, extrapolated from the last two sample times
+    x = 0.5 * h / h_p
+    lat_m = lat + x * (lat - lat_p)
+    alt_m = alt + x * (alt - alt_p)
+    vm1, vm2, vm3 = v1 + x * (v1 - v1_p), v2 + x * (v2 - v2_p), v3 + x * (v3 - v3_p)
+    r_east, r_north = radii_m(lat_m)
+    cos_lat = np.cos(lat_m)
+    sin_lat = np.sin(lat_m)
+    transport_e = -vm2 / (r_north + alt_m)
+    transport_n = vm1 / (r_east + alt_m)
+    transport_u = vm1 * sin_lat / cos_lat / (r_east + alt_m)
+    u2 = u * cos_lat
+    u3 = u * sin_lat
+    z1, z2, z3 = transport_e * h, (transport_n + u2) * h, (transport_u + u3) * h
+    g1, g2, g3 = gravity_enu_mps2(gravity_model, lat_m, alt_m)
+    # L^T w_b, then the turn of the geographic axes over the interval (I - zeta x / 2)
+    fx1 = L[0, 0] * b1 + L[1, 0] * b2 + L[2, 0] * b3
+    fx2 = L[0, 1] * b1 + L[1, 1] * b2 + L[2, 1] * b3
+    fx3 = L[0, 2] * b1 + L[1, 2] * b2 + L[2, 2] * b3
+    e1, e2, e3 = _cross(z1, z2, z3, fx1, fx2, fx3)
+    c_e = transport_e
+    c_n = transport_n + 2.0 * u2
+    c_u = transport_u + 2.0 * u3
+    # hat(w) V = V x w (eq. 3.4's sign), at the middle of the interval
+    dv1 = fx1 - 0.5 * e1 + (vm2 * c_u - vm3 * c_n + g1) * h
+    dv2 = fx2 - 0.5 * e2 + (vm3 * c_e - vm1 * c_u + g2) * h
+    dv3 = fx3 - 0.5 * e3 + (vm1 * c_n - vm2 * c_e + g3) * h
+    damping = 0.0
+    if aided:
+        e = alt - altimeter_m
+        damping = k1 * e
+        dv3 = dv3 - (k2 * e + bias_estimate) * h
+        bias_estimate += k3 * e * h
+    lat_p, alt_p, v1_p, v2_p, v3_p, h_p = lat, alt, v1, v2, v3, h
+    v1 += dv1
+    v2 += dv2
+    v3 += dv3
+    alt += (0.5 * (v3_p + v3) - damping) * h
+    alt_mid = 0.5 * (alt_p + alt)
+    lat += 0.5 * (v2_p + v2) * h / (r_north + alt_mid)
+    lon += 0.5 * (v1_p + v1) * h / ((r_east + alt_mid) * cos_lat)
+    rotation_exp_into(phi1, phi2, phi3, 1.0, rot)
+    matmul_into(rot, a_z, tmp)
+    a_z[:, :] = tmp
+    rotation_exp_into(z1, z2, z3, 1.0, rot)
+    matmul_into(rot, a_x, tmp)
+    a_x[:, :] = tmp
+    state[0], state[1], state[2] = lat, lon, alt
+    state[3], state[4], state[5] = v1, v2, v3
+    state[6], state[7], state[8], state[9], state[10], state[11] = (
+        lat_p,
+        alt_p,
+        v1_p,
+        v2_p,
+        v3_p,
+        h_p,
+    )
+    state[12], state[13], state[14] = a1, a2, a3
+    state[15], state[16], state[17] = w1, w2, w3
+    state[18] = bias_estimate
+
+
 @njit(cache=True)
 def _precise_kernel(
     omega_radps,
     f_mps2,
     dt_s,
     L0,
-    lat0_rad,
-    lon0_rad,
-    alt0_m,
-    v0_enu_mps,
+    state,
     gravity_model,
     altimeter_m,
     k1,
     k2,
     k3,
-    before,
     lookahead,
     weight,
     out,
 ):
     """Fill out[i] with the state at sample time i; sample i moves it from t_i to t_{i+1}.
 
-    weight: of the coning and sculling terms, CONING for an integrating IMU's log, 0 for a
-    log of exact increments (flight.imu_synth), which holds them already.
-
-    before: (7,) the sample before the first one, omega (rad/s), f (m/s^2) and its interval
-    (s), for the first step's coning and sculling terms. An empty altimeter_m is the free
+    state: the step state at the first sample (start_state), advanced in place. weight: of
+    the coning and sculling terms, CONING for an integrating IMU's log, 0 for a log of exact
+    increments (flight.imu_synth), which holds them already. An empty altimeter_m is the free
     vertical channel; else altimeter_m[i] is the altimeter height at t_i.
     """
     a_z = L0.copy()
@@ -78,104 +239,57 @@ def _precise_kernel(
     rot = np.empty((3, 3))
     tmp = np.empty((3, 3))
     L = np.empty((3, 3))
-    lat, lon, alt = lat0_rad, lon0_rad, alt0_m
-    v1, v2, v3 = v0_enu_mps[0], v0_enu_mps[1], v0_enu_mps[2]
-    lat_p, alt_p, v1_p, v2_p, v3_p, h_p = lat, alt, v1, v2, v3, 1.0
-    pa1, pa2, pa3 = before[0] * before[6], before[1] * before[6], before[2] * before[6]
-    pw1, pw2, pw3 = before[3] * before[6], before[4] * before[6], before[5] * before[6]
-    bias_estimate = 0.0
     aided = altimeter_m.shape[0] > 0
-    u = EARTH_RATE_RADPS
     n = out.shape[0]
     for i in range(n):
-        for r in range(3):
-            for k in range(3):
-                L[r, k] = a_z[r, 0] * a_x[k, 0] + a_z[r, 1] * a_x[k, 1] + a_z[r, 2] * a_x[k, 2]
+        attitude_into(a_z, a_x, L)
         psi, theta, gamma = angles_of(L)
-        out[i, 0] = lat
-        out[i, 1] = lon
-        out[i, 2] = alt
-        out[i, 3] = v1
-        out[i, 4] = v2
-        out[i, 5] = v3
+        for k in range(6):
+            out[i, k] = state[k]
         out[i, 6] = psi
         out[i, 7] = theta
         out[i, 8] = gamma
         if i == n - 1:
             break
         h = dt_s[i]
-        a1, a2, a3 = omega_radps[i, 0] * h, omega_radps[i, 1] * h, omega_radps[i, 2] * h
-        w1, w2, w3 = f_mps2[i, 0] * h, f_mps2[i, 1] * h, f_mps2[i, 2] * h
+        n1, n2, n3, m1, m2, m3 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if lookahead:
             h_n = dt_s[i + 1]
-            sa1 = 0.5 * (omega_radps[i + 1, 0] * h_n - pa1)
-            sa2 = 0.5 * (omega_radps[i + 1, 1] * h_n - pa2)
-            sa3 = 0.5 * (omega_radps[i + 1, 2] * h_n - pa3)
-            sw1 = 0.5 * (f_mps2[i + 1, 0] * h_n - pw1)
-            sw2 = 0.5 * (f_mps2[i + 1, 1] * h_n - pw2)
-            sw3 = 0.5 * (f_mps2[i + 1, 2] * h_n - pw3)
-        else:
-            sa1, sa2, sa3 = a1 - pa1, a2 - pa2, a3 - pa3
-            sw1, sw2, sw3 = w1 - pw1, w2 - pw2, w3 - pw3
-        # coning: phi = a + a x (slope of a) / 12, equal to (a_prev x a)/12 for the backward slope
-        c1, c2, c3 = _cross(a1, a2, a3, sa1, sa2, sa3)
-        phi1, phi2, phi3 = a1 + weight * c1, a2 + weight * c2, a3 + weight * c3
-        # velocity increment in the instrument axes of t_i: rotation and sculling corrections
-        r1, r2, r3 = _cross(a1, a2, a3, w1, w2, w3)
-        s1, s2, s3 = _cross(a1, a2, a3, sw1, sw2, sw3)
-        q1, q2, q3 = _cross(w1, w2, w3, sa1, sa2, sa3)
-        b1 = w1 + 0.5 * r1 + weight * (s1 + q1)
-        b2 = w2 + 0.5 * r2 + weight * (s2 + q2)
-        b3 = w3 + 0.5 * r3 + weight * (s3 + q3)
-        # the middle of the interval, extrapolated from the last two sample times
-        x = 0.5 * h / h_p
-        lat_m = lat + x * (lat - lat_p)
-        alt_m = alt + x * (alt - alt_p)
-        vm1, vm2, vm3 = v1 + x * (v1 - v1_p), v2 + x * (v2 - v2_p), v3 + x * (v3 - v3_p)
-        r_east, r_north = radii_m(lat_m)
-        cos_lat = np.cos(lat_m)
-        sin_lat = np.sin(lat_m)
-        transport_e = -vm2 / (r_north + alt_m)
-        transport_n = vm1 / (r_east + alt_m)
-        transport_u = vm1 * sin_lat / cos_lat / (r_east + alt_m)
-        u2 = u * cos_lat
-        u3 = u * sin_lat
-        z1, z2, z3 = transport_e * h, (transport_n + u2) * h, (transport_u + u3) * h
-        g1, g2, g3 = gravity_enu_mps2(gravity_model, lat_m, alt_m)
-        # L^T w_b, then the turn of the geographic axes over the interval (I - zeta x / 2)
-        fx1 = L[0, 0] * b1 + L[1, 0] * b2 + L[2, 0] * b3
-        fx2 = L[0, 1] * b1 + L[1, 1] * b2 + L[2, 1] * b3
-        fx3 = L[0, 2] * b1 + L[1, 2] * b2 + L[2, 2] * b3
-        e1, e2, e3 = _cross(z1, z2, z3, fx1, fx2, fx3)
-        c_e = transport_e
-        c_n = transport_n + 2.0 * u2
-        c_u = transport_u + 2.0 * u3
-        # hat(w) V = V x w (eq. 3.4's sign), at the middle of the interval
-        dv1 = fx1 - 0.5 * e1 + (vm2 * c_u - vm3 * c_n + g1) * h
-        dv2 = fx2 - 0.5 * e2 + (vm3 * c_e - vm1 * c_u + g2) * h
-        dv3 = fx3 - 0.5 * e3 + (vm1 * c_n - vm2 * c_e + g3) * h
-        damping = 0.0
-        if aided:
-            e = alt - altimeter_m[i]
-            damping = k1 * e
-            dv3 = dv3 - (k2 * e + bias_estimate) * h
-            bias_estimate += k3 * e * h
-        lat_p, alt_p, v1_p, v2_p, v3_p, h_p = lat, alt, v1, v2, v3, h
-        v1 += dv1
-        v2 += dv2
-        v3 += dv3
-        alt += (0.5 * (v3_p + v3) - damping) * h
-        alt_mid = 0.5 * (alt_p + alt)
-        lat += 0.5 * (v2_p + v2) * h / (r_north + alt_mid)
-        lon += 0.5 * (v1_p + v1) * h / ((r_east + alt_mid) * cos_lat)
-        rotation_exp_into(phi1, phi2, phi3, 1.0, rot)
-        matmul_into(rot, a_z, tmp)
-        a_z[:, :] = tmp
-        rotation_exp_into(z1, z2, z3, 1.0, rot)
-        matmul_into(rot, a_x, tmp)
-        a_x[:, :] = tmp
-        pa1, pa2, pa3 = a1, a2, a3
-        pw1, pw2, pw3 = w1, w2, w3
+            n1, n2, n3 = (
+                omega_radps[i + 1, 0] * h_n,
+                omega_radps[i + 1, 1] * h_n,
+                omega_radps[i + 1, 2] * h_n,
+            )
+            m1, m2, m3 = f_mps2[i + 1, 0] * h_n, f_mps2[i + 1, 1] * h_n, f_mps2[i + 1, 2] * h_n
+        precise_step(
+            state,
+            a_z,
+            a_x,
+            L,
+            rot,
+            tmp,
+            omega_radps[i, 0] * h,
+            omega_radps[i, 1] * h,
+            omega_radps[i, 2] * h,
+            f_mps2[i, 0] * h,
+            f_mps2[i, 1] * h,
+            f_mps2[i, 2] * h,
+            n1,
+            n2,
+            n3,
+            m1,
+            m2,
+            m3,
+            lookahead,
+            h,
+            weight,
+            gravity_model,
+            aided,
+            altimeter_m[i] if aided else 0.0,
+            k1,
+            k2,
+            k3,
+        )
 
 
 def run_precise_kernel(
@@ -246,21 +360,18 @@ def run_precise_kernel(
         np.empty(0) if altimeter_m is None else np.ascontiguousarray(altimeter_m, dtype=np.float64)
     )
     k1, k2, k3 = (float(k) for k in gains)
+    state = start_state(lat0_rad, lon0_rad, alt0_m, v0_enu_mps, packed)
     _precise_kernel(
         omega,
         f,
         dt,
         np.ascontiguousarray(L0, dtype=np.float64),
-        float(lat0_rad),
-        float(lon0_rad),
-        float(alt0_m),
-        np.asarray(v0_enu_mps, dtype=np.float64),
+        state,
         int(gravity_model),
         altimeter,
         k1,
         k2,
         k3,
-        packed,
         bool(lookahead),
         CONING if increments == "integrating" else 0.0,
         out,

@@ -1,0 +1,664 @@
+"""The compiled loop of the aided navigator (nav.aided; docs/filter.md): the precise strapdown
+step of nav.precise with the bias estimates taken out of the increments, the error-state
+covariance propagated on a sub-grid, GNSS, zero-velocity and zero-rate updates with a chi^2
+gate, and the estimate fed back into the navigation state after each update.
+
+Error state (indices of docs/filter.md, "State"), each error estimate minus truth:
+0-2 position East, North, Up (m); 3-5 velocity East, North, Up (m/s); 6-8 the attitude error
+phi (rad, geographic axes), C_hat = (E - [phi x]) C with C = L^T; 9-11 gyro bias (random
+constant plus rate random walk, rad/s); 12-14 accelerometer bias (m/s^2); then, when the
+sensor model has them, the gyro and the accelerometer first-order Gauss-Markov biases (three
+each). [a x] is the usual cross-product matrix here, not the manual's hat (docs/conventions.md).
+"""
+
+import numpy as np
+from numba import njit
+
+from ins_sim.constants import EARTH_RATE_RADPS
+from ins_sim.nav.attitude import angles_of, rotation_exp_into
+from ins_sim.nav.earth import gravity_enu_mps2, radii_m
+from ins_sim.nav.precise import attitude_into, precise_step
+
+KIND_GNSS = 0
+KIND_ZUPT = 1
+KIND_ZERO_RATE = 2
+STILL_SPEED_MPS = 0.5
+"""Zero-velocity updates after the alignment only while the filter's speed is below this."""
+STILL_RATE_RADPS = 8.7e-4
+"""... and the interval's mean rate differs from Earth rate by less than this (0.05 deg/s,
+alignment.MAX_RATE_SPREAD_DPS) ..."""
+STILL_FORCE_MPS2 = 0.05
+"""... and the interval's mean horizontal specific force is below this (5 mg)."""
+
+
+@njit(cache=True)
+def _skew(a0, a1, a2, out, r, c):
+    """Write [a x] (the usual cross-product matrix) into out[r:r+3, c:c+3]."""
+    out[r, c] = 0.0
+    out[r, c + 1] = -a2
+    out[r, c + 2] = a1
+    out[r + 1, c] = a2
+    out[r + 1, c + 1] = 0.0
+    out[r + 1, c + 2] = -a0
+    out[r + 2, c] = -a1
+    out[r + 2, c + 1] = a0
+    out[r + 2, c + 2] = 0.0
+
+
+@njit(cache=True)
+def _mm(a, b, out):
+    """out = a b for 2-D arrays (out distinct from a and b)."""
+    n, m = a.shape
+    p = b.shape[1]
+    for i in range(n):
+        for j in range(p):
+            s = 0.0
+            for k in range(m):
+                s += a[i, k] * b[k, j]
+            out[i, j] = s
+
+
+@njit(cache=True)
+def _mmt(a, b, out):
+    """out = a b^T."""
+    n, m = a.shape
+    p = b.shape[0]
+    for i in range(n):
+        for j in range(p):
+            s = 0.0
+            for k in range(m):
+                s += a[i, k] * b[j, k]
+            out[i, j] = s
+
+
+@njit(cache=True)
+def _cholesky_inverse(S, out):
+    """out = S^-1 of a symmetric positive definite S by Cholesky; False if S is not."""
+    m = S.shape[0]
+    G = np.zeros((m, m))
+    for j in range(m):
+        d = S[j, j]
+        for k in range(j):
+            d -= G[j, k] * G[j, k]
+        if not d > 0.0:
+            return False
+        G[j, j] = np.sqrt(d)
+        for i in range(j + 1, m):
+            s = S[i, j]
+            for k in range(j):
+                s -= G[i, k] * G[j, k]
+            G[i, j] = s / G[j, j]
+    # inverse of the lower factor, then S^-1 = G^-T G^-1
+    Gi = np.zeros((m, m))
+    for i in range(m):
+        Gi[i, i] = 1.0 / G[i, i]
+        for j in range(i):
+            s = 0.0
+            for k in range(j, i):
+                s -= G[i, k] * Gi[k, j]
+            Gi[i, j] = s / G[i, i]
+    for i in range(m):
+        for j in range(m):
+            s = 0.0
+            for k in range(max(i, j), m):
+                s += Gi[k, i] * Gi[k, j]
+            out[i, j] = s
+    return True
+
+
+@njit(cache=True)
+def _update(P, H, R, y, gate, x_out, work):
+    """Kalman update of the error state (prior mean zero) with innovation y, Joseph form.
+
+    Returns (nis, gated): the normalised innovation squared y^T S^-1 y, and True when it is
+    above ``gate`` (then P is left alone and x_out is zero)."""
+    nx = P.shape[0]
+    m = H.shape[0]
+    PHt = np.empty((nx, m))
+    _mmt(P, H, PHt)
+    S = np.empty((m, m))
+    _mm(H, PHt, S)
+    for i in range(m):
+        for j in range(m):
+            S[i, j] += R[i, j]
+    Si = np.empty((m, m))
+    x_out[:] = 0.0
+    if not _cholesky_inverse(S, Si):
+        return np.inf, True
+    nis = 0.0
+    for i in range(m):
+        for j in range(m):
+            nis += y[i] * Si[i, j] * y[j]
+    if nis > gate:
+        return nis, True
+    K = np.empty((nx, m))
+    _mm(PHt, Si, K)
+    for i in range(nx):
+        s = 0.0
+        for j in range(m):
+            s += K[i, j] * y[j]
+        x_out[i] = s
+    # Joseph form: (E - K H) P (E - K H)^T + K R K^T
+    A = np.empty((nx, nx))
+    _mm(K, H, A)
+    for i in range(nx):
+        for j in range(nx):
+            A[i, j] = -A[i, j]
+        A[i, i] += 1.0
+    _mm(A, P, work)
+    _mmt(work, A, P)
+    KR = np.empty((nx, m))
+    _mm(K, R, KR)
+    KRK = np.empty((nx, nx))
+    _mmt(KR, K, KRK)
+    for i in range(nx):
+        for j in range(i, nx):
+            value = 0.5 * (P[i, j] + P[j, i] + KRK[i, j] + KRK[j, i])
+            P[i, j] = value
+            P[j, i] = value
+    return nis, False
+
+
+@njit(cache=True)
+def _feedback(x, state, a_z, a_x, L, bias, rot, tmp):
+    """Correct the navigation state by the error estimate x (estimate minus truth) and set
+    x's navigation part's effect: position and velocity less their errors (the step state's
+    history moved with them), L = L_hat exp(-[phi x]) (A_z = L, A_x = E), biases less theirs."""
+    lat, alt = state[0], state[2]
+    r_east, r_north = radii_m(lat)
+    d_lat = x[1] / (r_north + alt)
+    d_lon = x[0] / ((r_east + alt) * np.cos(lat))
+    state[0] -= d_lat
+    state[1] -= d_lon
+    state[2] -= x[2]
+    state[6] -= d_lat
+    state[7] -= x[2]
+    for k in range(3):
+        state[3 + k] -= x[3 + k]
+        state[8 + k] -= x[3 + k]
+    # the manual's exp(hat(phi)) is exp(-[phi x]) (docs/conventions.md)
+    rotation_exp_into(x[6], x[7], x[8], 1.0, rot)
+    attitude_into(a_z, a_x, L)
+    for i in range(3):
+        for j in range(3):
+            s = 0.0
+            for k in range(3):
+                s += L[i, k] * rot[k, j]
+            tmp[i, j] = s
+    a_z[:, :] = tmp
+    for i in range(3):
+        for j in range(3):
+            a_x[i, j] = 1.0 if i == j else 0.0
+    attitude_into(a_z, a_x, L)
+    for k in range(bias.shape[0]):
+        bias[k] -= x[9 + k]
+
+
+@njit(cache=True)
+def _transition(F, Qc, h, Phi, Qd, work, work2):
+    """Phi = E + F h + F^2 h^2/2 and Qd = Qc h + (F Qc + Qc F^T) h^2/2 + F Qc F^T h^3/3, the
+    series of Van Loan's exact discretisation to second order in h (docs/filter.md)."""
+    nx = F.shape[0]
+    _mm(F, F, work)
+    for i in range(nx):
+        for j in range(nx):
+            Phi[i, j] = F[i, j] * h + 0.5 * work[i, j] * h * h
+        Phi[i, i] += 1.0
+    _mm(F, Qc, work)  # F Qc
+    _mmt(work, F, work2)  # F Qc F^T
+    for i in range(nx):
+        for j in range(nx):
+            Qd[i, j] = (
+                Qc[i, j] * h + 0.5 * (work[i, j] + work[j, i]) * h * h + work2[i, j] * h**3 / 3.0
+            )
+
+
+@njit(cache=True)
+def _propagate(P, Phi, Qd, work):
+    """P = Phi P Phi^T + Qd."""
+    _mm(Phi, P, work)
+    _mmt(work, Phi, P)
+    nx = P.shape[0]
+    for i in range(nx):
+        for j in range(i, nx):
+            value = 0.5 * (P[i, j] + P[j, i] + Qd[i, j] + Qd[j, i])
+            P[i, j] = value
+            P[j, i] = value
+
+
+@njit(cache=True)
+def _system(F, Qc, lat, alt, v1, v2, v3, C, fn, g_up, noise, gm_g, gm_a, tau_g, tau_a):
+    """The continuous error model F and white-noise density Qc (docs/filter.md, "Error
+    model") at the interval's mean C (instrument to geographic axes) and specific force fn
+    (geographic axes), the state's position and velocity.
+
+    noise (4, 3): ARW (rad/s/sqrt(Hz)), VRW (m/s^2/sqrt(Hz)), gyro and accelerometer rate
+    random walks; gm_g, gm_a: steady sigma of the Gauss-Markov biases (rad/s, m/s^2) or
+    negative indices when absent; tau: their correlation times."""
+    F[:, :] = 0.0
+    Qc[:, :] = 0.0
+    r_east, r_north = radii_m(lat)
+    rn, re = r_north + alt, r_east + alt
+    tan_lat = np.sin(lat) / np.cos(lat)
+    u = EARTH_RATE_RADPS
+    w_ie = (0.0, u * np.cos(lat), u * np.sin(lat))
+    w_en = (-v2 / rn, v1 / re, v1 * tan_lat / re)
+    for k in range(3):
+        F[k, 3 + k] = 1.0
+    # dv' = fn x phi - C db_a - (2 w_ie + w_en) x dv + v x dw_en + 2g/R dh (up)
+    _skew(fn[0], fn[1], fn[2], F, 3, 6)
+    M = np.zeros((3, 3))
+    M[0, 1] = -1.0 / rn
+    M[1, 0] = 1.0 / re
+    M[2, 0] = tan_lat / re
+    W = np.zeros((3, 3))
+    _skew(2.0 * w_ie[0] + w_en[0], 2.0 * w_ie[1] + w_en[1], 2.0 * w_ie[2] + w_en[2], W, 0, 0)
+    V = np.zeros((3, 3))
+    _skew(v1, v2, v3, V, 0, 0)
+    for i in range(3):
+        for j in range(3):
+            s = -W[i, j]
+            for k in range(3):
+                s += V[i, k] * M[k, j]
+            F[3 + i, 3 + j] = s
+    F[5, 2] = 2.0 * g_up / np.sqrt(rn * re)
+    # phi' = -w_in x phi + dw_en + C db_g
+    _skew(-(w_ie[0] + w_en[0]), -(w_ie[1] + w_en[1]), -(w_ie[2] + w_en[2]), F, 6, 6)
+    for i in range(3):
+        for j in range(3):
+            F[6 + i, 3 + j] = M[i, j]
+            F[3 + i, 12 + j] = -C[i, j]
+            F[6 + i, 9 + j] = C[i, j]
+    for i in range(3):
+        for j in range(3):
+            qa = 0.0
+            qv = 0.0
+            for k in range(3):
+                qa += C[i, k] * noise[0, k] ** 2 * C[j, k]
+                qv += C[i, k] * noise[1, k] ** 2 * C[j, k]
+            Qc[6 + i, 6 + j] = qa
+            Qc[3 + i, 3 + j] = qv
+    for k in range(3):
+        Qc[9 + k, 9 + k] = noise[2, k] ** 2
+        Qc[12 + k, 12 + k] = noise[3, k] ** 2
+    if gm_g[0] >= 0.0:
+        for i in range(3):
+            for j in range(3):
+                F[6 + i, 15 + j] = C[i, j]
+            F[15 + i, 15 + i] = -1.0 / tau_g[i]
+            Qc[15 + i, 15 + i] = 2.0 * gm_g[i] ** 2 / tau_g[i]
+    if gm_a[0] >= 0.0:
+        j0 = 18 if gm_g[0] >= 0.0 else 15
+        for i in range(3):
+            for j in range(3):
+                F[3 + i, j0 + j] = -C[i, j]
+            F[j0 + i, j0 + i] = -1.0 / tau_a[i]
+            Qc[j0 + i, j0 + i] = 2.0 * gm_a[i] ** 2 / tau_a[i]
+
+
+@njit(cache=True)
+def filter_kernel(
+    omega_radps,
+    f_mps2,
+    dt_s,
+    t_s,
+    L0,
+    state,
+    gravity_model,
+    lookahead,
+    weight,
+    P,
+    noise,
+    gm_g,
+    gm_a,
+    tau_g,
+    tau_a,
+    grid_n,
+    n_align,
+    fix_t,
+    fix_pos,
+    fix_vel,
+    fix_sigma,
+    lever_arm,
+    zupt_sigma_mps,
+    gates,
+    out,
+    grid_index,
+    grid_P,
+    grid_Ppred,
+    grid_Phi,
+    grid_x,
+    grid_bias,
+    grid_L,
+    upd_t,
+    upd_kind,
+    upd_nis,
+    upd_dof,
+    upd_gated,
+    store_smoother,
+):
+    """Run the aided navigator over the n samples (docs/filter.md); returns (grid points,
+    updates) written.
+
+    state (STEP_STATE,), L0: the start (nav.precise.start_state); P (nx, nx): the start's
+    covariance, advanced in place. Fixes j: validity time fix_t[j] (s), antenna latitude,
+    longitude (rad), height (m) fix_pos[j], velocity fix_vel[j] (NaN: none), one-sigma
+    (horizontal, vertical, velocity) fix_sigma[j]. gates[dof]: the chi^2 gate of an update
+    with dof measurements. Zero-velocity and zero-rate updates at every grid point inside
+    the first n_align samples, zero-velocity ones later where the filter finds the aircraft
+    still (STILL_*). Grid points every grid_n samples and at every update; at each, the
+    index of its sample, the covariance after the update (and, for the smoother, before it
+    and the transition from the point before), the correction applied, the bias estimates
+    (instrument axes, rad/s then m/s^2) and L.
+    """
+    n = omega_radps.shape[0]
+    nx = P.shape[0]
+    nb = nx - 9
+    a_z = L0.copy()
+    a_x = np.eye(3)
+    rot = np.empty((3, 3))
+    tmp = np.empty((3, 3))
+    L = np.empty((3, 3))
+    bias = np.zeros(nb)  # constant gyro, accel, then Gauss-Markov parts
+    F = np.empty((nx, nx))
+    Qc = np.empty((nx, nx))
+    Phi = np.empty((nx, nx))
+    Qd = np.empty((nx, nx))
+    work = np.empty((nx, nx))
+    work2 = np.empty((nx, nx))
+    x = np.zeros(nx)
+    xsum = np.zeros(nx)
+    C = np.zeros((3, 3))
+    fn = np.zeros(3)
+    wsum = np.zeros(3)
+    i_gg = 15 if gm_g[0] >= 0.0 else -1
+    i_ga = (18 if i_gg >= 0 else 15) if gm_a[0] >= 0.0 else -1
+    u = EARTH_RATE_RADPS
+    span = 0.0
+    count = 0
+    n_grid = 0
+    n_upd = 0
+    j_fix = 0
+    n_fix = fix_t.shape[0]
+    H = np.zeros((6, nx))
+    R = np.zeros((6, 6))
+    y = np.zeros(6)
+    prev = np.zeros(6)
+    attitude_into(a_z, a_x, L)
+    for i in range(n):
+        # bias estimates in the instrument axes
+        bg0, bg1, bg2 = bias[0], bias[1], bias[2]
+        ba0, ba1, ba2 = bias[3], bias[4], bias[5]
+        if i_gg >= 0:
+            bg0 += bias[i_gg - 9]
+            bg1 += bias[i_gg - 8]
+            bg2 += bias[i_gg - 7]
+        if i_ga >= 0:
+            ba0 += bias[i_ga - 9]
+            ba1 += bias[i_ga - 8]
+            ba2 += bias[i_ga - 7]
+        # a grid point at sample i: propagate P over the samples since the last one
+        fix_here = j_fix < n_fix and fix_t[j_fix] <= t_s[i] + 1e-9
+        point = i == 0 or count >= grid_n or fix_here or i == n - 1
+        if point and i > 0:
+            for r in range(3):
+                fn[r] = fn[r] / span
+                for k in range(3):
+                    C[r, k] = C[r, k] / count
+            _system(
+                F,
+                Qc,
+                state[0],
+                state[2],
+                state[3],
+                state[4],
+                state[5],
+                C,
+                fn,
+                -gravity_enu_mps2(gravity_model, state[0], state[2])[2],
+                noise,
+                gm_g,
+                gm_a,
+                tau_g,
+                tau_a,
+            )
+            _transition(F, Qc, span, Phi, Qd, work, work2)
+            _propagate(P, Phi, Qd, work)
+            # the Gauss-Markov estimates decay as their mean does
+            if i_gg >= 0:
+                for k in range(3):
+                    bias[i_gg - 9 + k] *= np.exp(-span / tau_g[k])
+            if i_ga >= 0:
+                for k in range(3):
+                    bias[i_ga - 9 + k] *= np.exp(-span / tau_a[k])
+        if point:
+            if store_smoother:
+                grid_Ppred[n_grid] = P
+                grid_Phi[n_grid] = Phi if i > 0 else np.eye(nx)
+            xsum[:] = 0.0
+            # GNSS fixes valid in (t_{i-1}, t_i]: the state at t_i, position and velocity
+            # interpolated back to the fix time (docs/filter.md, "GNSS")
+            while j_fix < n_fix and fix_t[j_fix] <= t_s[i] + 1e-9:
+                s = 1.0
+                if i > 0:
+                    s = (fix_t[j_fix] - t_s[i - 1]) / (t_s[i] - t_s[i - 1])
+                    s = min(max(s, 0.0), 1.0)
+                lat = prev[0] + s * (state[0] - prev[0]) if i > 0 else state[0]
+                alt = prev[2] + s * (state[2] - prev[2]) if i > 0 else state[2]
+                lon = state[1]
+                if i > 0:
+                    lon = prev[1] + s * (state[1] - prev[1])
+                r_east, r_north = radii_m(lat)
+                # antenna offset d = L^T l and its velocity C (omega_rel x l)
+                d0 = L[0, 0] * lever_arm[0] + L[1, 0] * lever_arm[1] + L[2, 0] * lever_arm[2]
+                d1 = L[0, 1] * lever_arm[0] + L[1, 1] * lever_arm[1] + L[2, 1] * lever_arm[2]
+                d2 = L[0, 2] * lever_arm[0] + L[1, 2] * lever_arm[1] + L[2, 2] * lever_arm[2]
+                k_prev = i - 1 if i > 0 else 0
+                cl = np.cos(state[0])
+                sl = np.sin(state[0])
+                wr0 = omega_radps[k_prev, 0] - bg0 - (L[0, 1] * u * cl + L[0, 2] * u * sl)
+                wr1 = omega_radps[k_prev, 1] - bg1 - (L[1, 1] * u * cl + L[1, 2] * u * sl)
+                wr2 = omega_radps[k_prev, 2] - bg2 - (L[2, 1] * u * cl + L[2, 2] * u * sl)
+                c0 = wr1 * lever_arm[2] - wr2 * lever_arm[1]
+                c1 = wr2 * lever_arm[0] - wr0 * lever_arm[2]
+                c2 = wr0 * lever_arm[1] - wr1 * lever_arm[0]
+                e0 = L[0, 0] * c0 + L[1, 0] * c1 + L[2, 0] * c2
+                e1 = L[0, 1] * c0 + L[1, 1] * c1 + L[2, 1] * c2
+                e2 = L[0, 2] * c0 + L[1, 2] * c1 + L[2, 2] * c2
+                y[0] = (lon - fix_pos[j_fix, 1]) * (r_east + alt) * np.cos(lat) + d0
+                y[1] = (lat - fix_pos[j_fix, 0]) * (r_north + alt) + d1
+                y[2] = alt - fix_pos[j_fix, 2] + d2
+                has_vel = not np.isnan(fix_vel[j_fix, 0])
+                m = 6 if has_vel else 3
+                Hm = H[:m]
+                Hm[:, :] = 0.0
+                Rm = R[:m, :m]
+                Rm[:, :] = 0.0
+                for k in range(3):
+                    Hm[k, k] = 1.0
+                _skew(d0, d1, d2, Hm, 0, 6)
+                Rm[0, 0] = fix_sigma[j_fix, 0] ** 2
+                Rm[1, 1] = fix_sigma[j_fix, 0] ** 2
+                Rm[2, 2] = fix_sigma[j_fix, 1] ** 2
+                if has_vel:
+                    for k in range(3):
+                        v_k = state[3 + k]
+                        if i > 0:
+                            v_k = prev[3 + k] + s * (state[3 + k] - prev[3 + k])
+                        Hm[3 + k, 3 + k] = 1.0
+                        Rm[3 + k, 3 + k] = fix_sigma[j_fix, 2] ** 2
+                        y[3 + k] = v_k - fix_vel[j_fix, k]
+                    y[3] += e0
+                    y[4] += e1
+                    y[5] += e2
+                    _skew(e0, e1, e2, Hm, 3, 6)
+                nis, gated = _update(P, Hm, Rm, y[:m], gates[m], x, work)
+                upd_t[n_upd] = fix_t[j_fix]
+                upd_kind[n_upd] = KIND_GNSS
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = m
+                upd_gated[n_upd] = gated
+                n_upd += 1
+                if not gated:
+                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
+                    for k in range(nx):
+                        xsum[k] += x[k]
+                j_fix += 1
+            # zero velocity (and zero rate in the alignment) while still
+            still = i < n_align
+            if not still and i > 0 and count > 0:
+                speed = np.sqrt(state[3] ** 2 + state[4] ** 2 + state[5] ** 2)
+                cl = np.cos(state[0])
+                sl = np.sin(state[0])
+                rate = 0.0
+                for r in range(3):
+                    e = wsum[r] / span - (L[r, 1] * u * cl + L[r, 2] * u * sl)
+                    rate += e * e
+                horizontal = np.sqrt(fn[0] ** 2 + fn[1] ** 2)
+                still = (
+                    speed < STILL_SPEED_MPS
+                    and np.sqrt(rate) < STILL_RATE_RADPS
+                    and horizontal < STILL_FORCE_MPS2
+                )
+            if still and i > 0:
+                Hm = H[:3]
+                Hm[:, :] = 0.0
+                Rm = R[:3, :3]
+                Rm[:, :] = 0.0
+                for k in range(3):
+                    Hm[k, 3 + k] = 1.0
+                    Rm[k, k] = zupt_sigma_mps**2
+                    y[k] = state[3 + k]
+                nis, gated = _update(P, Hm, Rm, y[:3], gates[3], x, work)
+                upd_t[n_upd] = t_s[i]
+                upd_kind[n_upd] = KIND_ZUPT
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = 3
+                upd_gated[n_upd] = gated
+                n_upd += 1
+                if not gated:
+                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
+                    for k in range(nx):
+                        xsum[k] += x[k]
+            if i < n_align and i > 0 and count > 0:
+                # zero rate: the interval's mean rate less the bias is L u_x
+                # (z = -db + L [u x] phi + noise; docs/filter.md)
+                cl = np.cos(state[0])
+                sl = np.sin(state[0])
+                Hm = H[:3]
+                Hm[:, :] = 0.0
+                Rm = R[:3, :3]
+                Rm[:, :] = 0.0
+                uu = np.zeros((3, 3))
+                _skew(0.0, u * cl, u * sl, uu, 0, 0)
+                for r in range(3):
+                    y[r] = wsum[r] / span - (L[r, 1] * u * cl + L[r, 2] * u * sl)
+                    for k in range(3):
+                        s = 0.0
+                        for q in range(3):
+                            s += L[r, q] * uu[q, k]
+                        Hm[r, 6 + k] = s
+                    Hm[r, 9 + r] = -1.0
+                    if i_gg >= 0:
+                        Hm[r, i_gg + r] = -1.0
+                    Rm[r, r] = noise[0, r] ** 2 / span
+                nis, gated = _update(P, Hm, Rm, y[:3], gates[3], x, work)
+                upd_t[n_upd] = t_s[i]
+                upd_kind[n_upd] = KIND_ZERO_RATE
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = 3
+                upd_gated[n_upd] = gated
+                n_upd += 1
+                if not gated:
+                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
+                    for k in range(nx):
+                        xsum[k] += x[k]
+            grid_index[n_grid] = i
+            grid_P[n_grid] = P
+            grid_x[n_grid] = xsum
+            grid_L[n_grid] = L
+            for k in range(nb):
+                grid_bias[n_grid, k] = bias[k]
+            n_grid += 1
+            span = 0.0
+            count = 0
+            fn[:] = 0.0
+            wsum[:] = 0.0
+            C[:, :] = 0.0
+        psi, theta, gamma = angles_of(L)
+        for k in range(6):
+            out[i, k] = state[k]
+        out[i, 6] = psi
+        out[i, 7] = theta
+        out[i, 8] = gamma
+        if i == n - 1:
+            break
+        # the bias estimates in effect for this interval (after the updates)
+        bg0, bg1, bg2 = bias[0], bias[1], bias[2]
+        ba0, ba1, ba2 = bias[3], bias[4], bias[5]
+        if i_gg >= 0:
+            bg0 += bias[i_gg - 9]
+            bg1 += bias[i_gg - 8]
+            bg2 += bias[i_gg - 7]
+        if i_ga >= 0:
+            ba0 += bias[i_ga - 9]
+            ba1 += bias[i_ga - 8]
+            ba2 += bias[i_ga - 7]
+        h = dt_s[i]
+        w0 = omega_radps[i, 0] - bg0
+        w1 = omega_radps[i, 1] - bg1
+        w2 = omega_radps[i, 2] - bg2
+        f0 = f_mps2[i, 0] - ba0
+        f1 = f_mps2[i, 1] - ba1
+        f2 = f_mps2[i, 2] - ba2
+        for r in range(3):
+            fn[r] += (L[0, r] * f0 + L[1, r] * f1 + L[2, r] * f2) * h
+            for k in range(3):
+                C[r, k] += L[k, r]
+        wsum[0] += w0 * h
+        wsum[1] += w1 * h
+        wsum[2] += w2 * h
+        span += h
+        count += 1
+        n1, n2, n3, m1, m2, m3 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        if lookahead:
+            h_n = dt_s[i + 1]
+            n1 = (omega_radps[i + 1, 0] - bg0) * h_n
+            n2 = (omega_radps[i + 1, 1] - bg1) * h_n
+            n3 = (omega_radps[i + 1, 2] - bg2) * h_n
+            m1 = (f_mps2[i + 1, 0] - ba0) * h_n
+            m2 = (f_mps2[i + 1, 1] - ba1) * h_n
+            m3 = (f_mps2[i + 1, 2] - ba2) * h_n
+        for k in range(6):
+            prev[k] = state[k]
+        precise_step(
+            state,
+            a_z,
+            a_x,
+            L,
+            rot,
+            tmp,
+            w0 * h,
+            w1 * h,
+            w2 * h,
+            f0 * h,
+            f1 * h,
+            f2 * h,
+            n1,
+            n2,
+            n3,
+            m1,
+            m2,
+            m3,
+            lookahead,
+            h,
+            weight,
+            gravity_model,
+            False,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        )
+        attitude_into(a_z, a_x, L)
+    return n_grid, n_upd

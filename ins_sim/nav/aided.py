@@ -13,17 +13,24 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 import pandas as pd
+from numba import njit
 
 from ins_sim.constants import DEG_RAD, HOUR_S, IMU_RATE_HZ, SQRT_HOUR_S
 from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks
 from ins_sim.files.tables import NAV_COLUMNS
 from ins_sim.nav.alignment import align, check_stationary
-from ins_sim.nav.attitude import attitude_angles, rotation_exp
+from ins_sim.nav.attitude import attitude_angles, attitude_matrix, rotation_exp_into
 from ins_sim.nav.chi2 import chi2_quantile
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.earth import gravity_manual_mps2, radii_m
-from ins_sim.nav.filter_kernel import KIND_GNSS, KIND_ZERO_RATE, KIND_ZUPT, filter_kernel
+from ins_sim.nav.filter_kernel import (
+    KIND_GNSS,
+    KIND_LEVEL,
+    KIND_ZERO_RATE,
+    KIND_ZUPT,
+    filter_kernel,
+)
 from ins_sim.nav.navigator import Navigation, alignment_samples
 from ins_sim.nav.precise import CONING, start_state
 from ins_sim.nav.start import StartPoint, check_start, truth_start
@@ -42,7 +49,7 @@ SIGMA_COLUMNS = (
     "sigma_gamma_arcmin",
 )
 """The filter's one-sigma errors under the names of errors.csv, prefixed ``sigma_``."""
-KINDS = {KIND_GNSS: "gnss", KIND_ZUPT: "zupt", KIND_ZERO_RATE: "zero_rate"}
+KINDS = {KIND_GNSS: "gnss", KIND_ZUPT: "zupt", KIND_ZERO_RATE: "zero_rate", KIND_LEVEL: "level"}
 GATE_PROBABILITY = 1.0 - 1e-5
 """An update whose NIS is above this quantile of chi^2(dof) is rejected: a consistent filter
 rejects one good fix in 1e5."""
@@ -137,10 +144,13 @@ class AidedNavigation:
     sigma: SIGMA_COLUMNS at the covariance grid's points (from the log's start: the rows
     before the end of alignment are the fine alignment); biases: t_s, the bias estimates and
     their sigma per instrument axis (gyro deg/h, accelerometer m/s^2: the units of
-    SensorErrors); updates: t_s, kind (gnss, zupt, zero_rate), nis, dof, gated;
+    SensorErrors); updates: t_s, kind (gnss, zupt; zero_rate and level in the alignment),
+    nis, dof, gated;
     smoothed, smoothed_sigma: the smoother's (None without ``smooth``); covariance (m, 9, 9):
     the covariance of the errors (position East, North, Up m, velocity m/s, attitude phi rad,
-    docs/filter.md) at sigma's rows, and smoothed_covariance the smoother's."""
+    docs/filter.md) at sigma's rows, and smoothed_covariance the smoother's; innovations
+    (u, 6): each update's innovation whitened by its covariance (unit covariance for a
+    consistent filter; NaN past its dof), in the rows of ``updates``."""
 
     navigation: Navigation
     sigma: pd.DataFrame
@@ -150,6 +160,7 @@ class AidedNavigation:
     smoothed_sigma: pd.DataFrame | None = None
     covariance: np.ndarray | None = None
     smoothed_covariance: np.ndarray | None = None
+    innovations: np.ndarray | None = None
 
 
 def _noise_model(errors):
@@ -218,8 +229,8 @@ def angle_jacobians(L):
     for k in range(3):
         e = np.zeros(3)
         e[k] = eps
-        plus = np.stack(attitude_angles(L @ rotation_exp(e, 1.0)), -1)
-        minus = np.stack(attitude_angles(L @ rotation_exp(-e, 1.0)), -1)
+        plus = np.stack(attitude_angles(L @ rotations(e[None])), -1)
+        minus = np.stack(attitude_angles(L @ rotations(-e[None])), -1)
         d = np.mod(plus - minus + np.pi, 2.0 * np.pi) - np.pi
         out[:, :, k] = -d / (2.0 * eps)
     return out
@@ -265,11 +276,14 @@ def _bias_frame(t_s, bias, P, i_gg, i_ga):
     return pd.DataFrame(out)
 
 
-def _smooth(P, Ppred, Phi, x):
+def _smooth(P, Ppred, Phi, x, xp, xr):
     """The RTS smoother over the grid (docs/filter.md, "Smoother"): the smoothed errors s (m,
-    nx) of the filter's states after each point's updates, and their covariances."""
+    nx) of the filter's states after each point's updates and feedback, and their
+    covariances; x the corrections fed back at each point, xp the predicted error estimates
+    before its updates, xr those left after the feedback (nonzero in the alignment)."""
     m, nx = x.shape
     s = np.zeros((m, nx))
+    s[-1] = xr[-1]
     Ps = np.empty_like(P)
     Ps[-1] = P[-1]
     # gains A_k = P_k Phi_{k+1}^T Ppred_{k+1}^-1, solved in the scale of Ppred's diagonal
@@ -282,10 +296,25 @@ def _smooth(P, Ppred, Phi, x):
     A = np.linalg.solve(scaled, np.swapaxes(B, 1, 2))
     A = np.swapaxes(A, 1, 2) / d[:, None, :]
     for k in range(m - 2, -1, -1):
-        s[k] = A[k] @ (s[k + 1] + x[k + 1])
+        s[k] = xr[k] + A[k] @ (s[k + 1] + x[k + 1] - xp[k + 1])
         Ps[k] = P[k] + A[k] @ (Ps[k + 1] - Ppred[k + 1]) @ A[k].T
         Ps[k] = 0.5 * (Ps[k] + Ps[k].T)
     return s, Ps
+
+
+@njit(cache=True)
+def _rotations_into(e, out):
+    """out[k] = exp(hat(e[k])) = exp(-[e[k] x]) (eq. 3.12) for rotation vectors e (m, 3)."""
+    for k in range(e.shape[0]):
+        rotation_exp_into(e[k, 0], e[k, 1], e[k, 2], 1.0, out[k])
+
+
+def rotations(e):
+    """exp(-[e x]) (m, 3, 3) of rotation vectors e (m, 3), rad."""
+    e = np.ascontiguousarray(e, dtype=float)
+    out = np.empty((len(e), 3, 3))
+    _rotations_into(e, out)
+    return out
 
 
 def _corrected(table, s, rows, grid_rows, x_next):
@@ -306,11 +335,8 @@ def _corrected(table, s, rows, grid_rows, x_next):
     out[:, 1] = out[:, 1] - err[:, 0] / ((r_east + alt) * np.cos(lat))
     out[:, 2] = alt - err[:, 2]
     out[:, 3:6] = out[:, 3:6] - err[:, 3:6]
-    from ins_sim.nav.attitude import attitude_matrix
-
     L = attitude_matrix(out[:, 6], out[:, 7], out[:, 8])
-    R = np.stack([rotation_exp(e, 1.0) for e in err[:, 6:9]])
-    psi, theta, gamma = attitude_angles(L @ R)
+    psi, theta, gamma = attitude_angles(L @ rotations(err[:, 6:9]))
     out[:, 6], out[:, 7], out[:, 8] = psi, theta, gamma
     return out
 
@@ -427,7 +453,7 @@ def navigate_aided(
     f = np.ascontiguousarray(f_mps2[first:])
     t = np.ascontiguousarray(t_all[first:])
     dt = np.append(np.diff(t), 1.0 / rate_hz)
-    k = first - 1 if first > 0 else 0
+    k = max(n_align - 1, 0)  # the sample before the first step, as nav.navigator's
     before = np.concatenate([omega_radps[k], f_mps2[k], [t_all[k + 1] - t_all[k]]])
     state = start_state(lat, lon, alt, np.asarray(v0, float), before)
     fix_t, fix_pos, fix_vel, fix_sigma = _fix_arrays(
@@ -448,6 +474,8 @@ def navigate_aided(
     grid_Ppred = np.empty(big)
     grid_Phi = np.empty(big)
     grid_x = np.empty((m_max, nx))
+    grid_xp = np.empty((m_max, nx))
+    grid_xr = np.empty((m_max, nx))
     grid_bias = np.empty((m_max, nx - 9))
     grid_L = np.empty((m_max, 3, 3))
     upd_t = np.empty(u_max)
@@ -455,6 +483,7 @@ def navigate_aided(
     upd_nis = np.empty(u_max)
     upd_dof = np.empty(u_max, dtype=np.int64)
     upd_gated = np.empty(u_max, dtype=np.bool_)
+    upd_white = np.full((u_max, 6), np.nan)
     m, u = filter_kernel(
         omega,
         f,
@@ -486,6 +515,8 @@ def navigate_aided(
         grid_Ppred,
         grid_Phi,
         grid_x,
+        grid_xp,
+        grid_xr,
         grid_bias,
         grid_L,
         upd_t,
@@ -493,6 +524,7 @@ def navigate_aided(
         upd_nis,
         upd_dof,
         upd_gated,
+        upd_white,
         smooth,
     )
     rows = grid_index[:m]
@@ -522,11 +554,11 @@ def navigate_aided(
     )
     smoothed = smoothed_sigma = smoothed_cov = None
     if smooth:
-        s, Ps = _smooth(P_grid, grid_Ppred[:m], grid_Phi[:m], grid_x[:m])
+        s, Ps = _smooth(P_grid, grid_Ppred[:m], grid_Phi[:m], grid_x[:m], grid_xp[:m], grid_xr[:m])
         table = _corrected(out, s, np.arange(n), rows, grid_x[:m])
         smoothed = Navigation(alignment=alignment, frame=frame_of(table), config=config)
         # the smoothed attitude at the grid points for the angles' Jacobians
-        L_s = grid_L[:m] @ np.stack([rotation_exp(e, 1.0) for e in s[:, 6:9]])
+        L_s = grid_L[:m] @ rotations(s[:, 6:9])
         smoothed_cov = Ps[:, :9, :9]
         smoothed_sigma = _sigma_frame(t_grid, smoothed_cov, L_s)
     return AidedNavigation(
@@ -538,4 +570,5 @@ def navigate_aided(
         smoothed_sigma=smoothed_sigma,
         covariance=P_grid[:, :9, :9].copy(),
         smoothed_covariance=smoothed_cov,
+        innovations=upd_white[:u].copy(),
     )

@@ -22,6 +22,10 @@ from ins_sim.nav.precise import attitude_into, precise_step
 KIND_GNSS = 0
 KIND_ZUPT = 1
 KIND_ZERO_RATE = 2
+KIND_LEVEL = 3
+MIN_RATE_NOISE_RADPS = 1e-9
+MIN_FORCE_NOISE_MPS2 = 1e-7
+"""Floors of the fine alignment's measurement noise, for a log without white noise."""
 STILL_SPEED_MPS = 0.5
 """Zero-velocity updates after the alignment only while the filter's speed is below this."""
 STILL_RATE_RADPS = 8.7e-4
@@ -72,8 +76,9 @@ def _mmt(a, b, out):
 
 
 @njit(cache=True)
-def _cholesky_inverse(S, out):
-    """out = S^-1 of a symmetric positive definite S by Cholesky; False if S is not."""
+def _cholesky_inverse(S, out, white, y):
+    """out = S^-1 of a symmetric positive definite S by Cholesky S = G G^T, and white =
+    G^-1 y (the whitened innovation, unit covariance); False if S is not positive."""
     m = S.shape[0]
     G = np.zeros((m, m))
     for j in range(m):
@@ -103,15 +108,20 @@ def _cholesky_inverse(S, out):
             for k in range(max(i, j), m):
                 s += Gi[k, i] * Gi[k, j]
             out[i, j] = s
+        s = 0.0
+        for k in range(i + 1):
+            s += Gi[i, k] * y[k]
+        white[i] = s
     return True
 
 
 @njit(cache=True)
-def _update(P, H, R, y, gate, x_out, work):
-    """Kalman update of the error state (prior mean zero) with innovation y, Joseph form.
+def _update(P, H, R, y, gate, x_out, work, white):
+    """Kalman update of the error state with innovation y, Joseph form.
 
-    Returns (nis, gated): the normalised innovation squared y^T S^-1 y, and True when it is
-    above ``gate`` (then P is left alone and x_out is zero)."""
+    Returns (nis, gated): the normalised innovation squared y^T S^-1 y, S = H P H^T + R,
+    and True when it is above ``gate`` (then P is left alone and x_out is zero); white[:m]
+    the whitened y."""
     nx = P.shape[0]
     m = H.shape[0]
     PHt = np.empty((nx, m))
@@ -123,7 +133,8 @@ def _update(P, H, R, y, gate, x_out, work):
             S[i, j] += R[i, j]
     Si = np.empty((m, m))
     x_out[:] = 0.0
-    if not _cholesky_inverse(S, Si):
+    white[:] = np.nan
+    if not _cholesky_inverse(S, Si, white, y):
         return np.inf, True
     nis = 0.0
     for i in range(m):
@@ -192,6 +203,22 @@ def _feedback(x, state, a_z, a_x, L, bias, rot, tmp):
     attitude_into(a_z, a_x, L)
     for k in range(bias.shape[0]):
         bias[k] -= x[9 + k]
+
+
+@njit(cache=True)
+def _measure(P, H, R, y, gate, xhat, dx, work, white):
+    """An update with innovation y - H xhat (_update); its estimate is added to xhat."""
+    nx = P.shape[0]
+    for r in range(H.shape[0]):
+        acc = 0.0
+        for k in range(nx):
+            acc += H[r, k] * xhat[k]
+        y[r] -= acc
+    nis, gated = _update(P, H, R, y, gate, dx, work, white)
+    if not gated:
+        for k in range(nx):
+            xhat[k] += dx[k]
+    return nis, gated
 
 
 @njit(cache=True)
@@ -328,6 +355,8 @@ def filter_kernel(
     grid_Ppred,
     grid_Phi,
     grid_x,
+    grid_xp,
+    grid_xr,
     grid_bias,
     grid_L,
     upd_t,
@@ -335,6 +364,7 @@ def filter_kernel(
     upd_nis,
     upd_dof,
     upd_gated,
+    upd_white,
     store_smoother,
 ):
     """Run the aided navigator over the n samples (docs/filter.md); returns (grid points,
@@ -367,7 +397,9 @@ def filter_kernel(
     work = np.empty((nx, nx))
     work2 = np.empty((nx, nx))
     x = np.zeros(nx)
+    xhat = np.zeros(nx)  # the error estimate not yet fed back (the alignment's)
     xsum = np.zeros(nx)
+    fsum = np.zeros(3)
     C = np.zeros((3, 3))
     fn = np.zeros(3)
     wsum = np.zeros(3)
@@ -399,7 +431,7 @@ def filter_kernel(
             ba2 += bias[i_ga - 7]
         # a grid point at sample i: propagate P over the samples since the last one
         fix_here = j_fix < n_fix and fix_t[j_fix] <= t_s[i] + 1e-9
-        point = i == 0 or count >= grid_n or fix_here or i == n - 1
+        point = i == 0 or count >= grid_n or fix_here or i == n - 1 or i == n_align
         if point and i > 0:
             for r in range(3):
                 fn[r] = fn[r] / span
@@ -422,8 +454,19 @@ def filter_kernel(
                 tau_g,
                 tau_a,
             )
+            if i <= n_align:
+                # at rest the navigation errors stay: only the biases' own dynamics
+                F[0:9, :] = 0.0
+                Qc[0:9, :] = 0.0
+                Qc[:, 0:9] = 0.0
             _transition(F, Qc, span, Phi, Qd, work, work2)
             _propagate(P, Phi, Qd, work)
+            for r in range(nx):
+                acc = 0.0
+                for k in range(nx):
+                    acc += Phi[r, k] * xhat[k]
+                x[r] = acc
+            xhat[:] = x
             # the Gauss-Markov estimates decay as their mean does
             if i_gg >= 0:
                 for k in range(3):
@@ -432,10 +475,82 @@ def filter_kernel(
                 for k in range(3):
                     bias[i_ga - 9 + k] *= np.exp(-span / tau_a[k])
         if point:
+            feedback_on = i >= n_align
+            grid_xp[n_grid] = xhat
             if store_smoother:
                 grid_Ppred[n_grid] = P
                 grid_Phi[n_grid] = Phi if i > 0 else np.eye(nx)
             xsum[:] = 0.0
+            if i <= n_align and i > 0 and count > 0:
+                # zero rate: the interval's mean rate less the bias is L u_x
+                # (z = -db + L [u x] phi + noise; docs/filter.md)
+                cl = np.cos(state[0])
+                sl = np.sin(state[0])
+                Hm = H[:3]
+                Hm[:, :] = 0.0
+                Rm = R[:3, :3]
+                Rm[:, :] = 0.0
+                uu = np.zeros((3, 3))
+                _skew(0.0, u * cl, u * sl, uu, 0, 0)
+                for r in range(3):
+                    y[r] = wsum[r] / span - (L[r, 1] * u * cl + L[r, 2] * u * sl)
+                    for k in range(3):
+                        s = 0.0
+                        for q in range(3):
+                            s += L[r, q] * uu[q, k]
+                        Hm[r, 6 + k] = s
+                    Hm[r, 9 + r] = -1.0
+                    if i_gg >= 0:
+                        Hm[r, i_gg + r] = -1.0
+                    Rm[r, r] = max(noise[0, r] ** 2 / span, MIN_RATE_NOISE_RADPS**2)
+                nis, gated = _measure(
+                    P,
+                    Hm,
+                    Rm,
+                    y[:3],
+                    gates[3],
+                    xhat,
+                    x,
+                    work,
+                    upd_white[n_upd],
+                )
+                upd_t[n_upd] = t_s[i]
+                upd_kind[n_upd] = KIND_ZERO_RATE
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = 3
+                upd_gated[n_upd] = gated
+                n_upd += 1
+                # at rest the mean specific force less the bias is L (0, 0, g):
+                # z = -db_a + L [g x] phi + noise (v' = 0, the zero-velocity condition)
+                Hm[:, :] = 0.0
+                Rm[:, :] = 0.0
+                gup = -gravity_enu_mps2(gravity_model, state[0], state[2])[2]
+                for r in range(3):
+                    y[r] = fsum[r] / span - L[r, 2] * gup
+                    # L [g x] with g = (0, 0, gup): columns (-gup L[:, 1], gup L[:, 0], 0)
+                    Hm[r, 6] = -gup * L[r, 1]
+                    Hm[r, 7] = gup * L[r, 0]
+                    Hm[r, 12 + r] = -1.0
+                    if i_ga >= 0:
+                        Hm[r, i_ga + r] = -1.0
+                    Rm[r, r] = max(noise[1, r] ** 2 / span, MIN_FORCE_NOISE_MPS2**2)
+                nis, gated = _measure(
+                    P,
+                    Hm,
+                    Rm,
+                    y[:3],
+                    gates[3],
+                    xhat,
+                    x,
+                    work,
+                    upd_white[n_upd],
+                )
+                upd_t[n_upd] = t_s[i]
+                upd_kind[n_upd] = KIND_LEVEL
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = 3
+                upd_gated[n_upd] = gated
+                n_upd += 1
             # GNSS fixes valid in (t_{i-1}, t_i]: the state at t_i, position and velocity
             # interpolated back to the fix time (docs/filter.md, "GNSS")
             while j_fix < n_fix and fix_t[j_fix] <= t_s[i] + 1e-9:
@@ -492,21 +607,27 @@ def filter_kernel(
                     y[4] += e1
                     y[5] += e2
                     _skew(e0, e1, e2, Hm, 3, 6)
-                nis, gated = _update(P, Hm, Rm, y[:m], gates[m], x, work)
+                nis, gated = _measure(
+                    P,
+                    Hm,
+                    Rm,
+                    y[:m],
+                    gates[m],
+                    xhat,
+                    x,
+                    work,
+                    upd_white[n_upd],
+                )
                 upd_t[n_upd] = fix_t[j_fix]
                 upd_kind[n_upd] = KIND_GNSS
                 upd_nis[n_upd] = nis
                 upd_dof[n_upd] = m
                 upd_gated[n_upd] = gated
                 n_upd += 1
-                if not gated:
-                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
-                    for k in range(nx):
-                        xsum[k] += x[k]
                 j_fix += 1
             # zero velocity (and zero rate in the alignment) while still
-            still = i < n_align
-            if not still and i > 0 and count > 0:
+            still = False
+            if i > n_align and count > 0:
                 speed = np.sqrt(state[3] ** 2 + state[4] ** 2 + state[5] ** 2)
                 cl = np.cos(state[0])
                 sl = np.sin(state[0])
@@ -529,53 +650,33 @@ def filter_kernel(
                     Hm[k, 3 + k] = 1.0
                     Rm[k, k] = zupt_sigma_mps**2
                     y[k] = state[3 + k]
-                nis, gated = _update(P, Hm, Rm, y[:3], gates[3], x, work)
+                nis, gated = _measure(
+                    P,
+                    Hm,
+                    Rm,
+                    y[:3],
+                    gates[3],
+                    xhat,
+                    x,
+                    work,
+                    upd_white[n_upd],
+                )
                 upd_t[n_upd] = t_s[i]
                 upd_kind[n_upd] = KIND_ZUPT
                 upd_nis[n_upd] = nis
                 upd_dof[n_upd] = 3
                 upd_gated[n_upd] = gated
                 n_upd += 1
-                if not gated:
-                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
-                    for k in range(nx):
-                        xsum[k] += x[k]
-            if i < n_align and i > 0 and count > 0:
-                # zero rate: the interval's mean rate less the bias is L u_x
-                # (z = -db + L [u x] phi + noise; docs/filter.md)
-                cl = np.cos(state[0])
-                sl = np.sin(state[0])
-                Hm = H[:3]
-                Hm[:, :] = 0.0
-                Rm = R[:3, :3]
-                Rm[:, :] = 0.0
-                uu = np.zeros((3, 3))
-                _skew(0.0, u * cl, u * sl, uu, 0, 0)
-                for r in range(3):
-                    y[r] = wsum[r] / span - (L[r, 1] * u * cl + L[r, 2] * u * sl)
-                    for k in range(3):
-                        s = 0.0
-                        for q in range(3):
-                            s += L[r, q] * uu[q, k]
-                        Hm[r, 6 + k] = s
-                    Hm[r, 9 + r] = -1.0
-                    if i_gg >= 0:
-                        Hm[r, i_gg + r] = -1.0
-                    Rm[r, r] = noise[0, r] ** 2 / span
-                nis, gated = _update(P, Hm, Rm, y[:3], gates[3], x, work)
-                upd_t[n_upd] = t_s[i]
-                upd_kind[n_upd] = KIND_ZERO_RATE
-                upd_nis[n_upd] = nis
-                upd_dof[n_upd] = 3
-                upd_gated[n_upd] = gated
-                n_upd += 1
-                if not gated:
-                    _feedback(x, state, a_z, a_x, L, bias, rot, tmp)
-                    for k in range(nx):
-                        xsum[k] += x[k]
+            # the estimate fed back after the point's updates (after the alignment's end)
+            if feedback_on:
+                _feedback(xhat, state, a_z, a_x, L, bias, rot, tmp)
+                for k in range(nx):
+                    xsum[k] += xhat[k]
+                    xhat[k] = 0.0
             grid_index[n_grid] = i
             grid_P[n_grid] = P
             grid_x[n_grid] = xsum
+            grid_xr[n_grid] = xhat
             grid_L[n_grid] = L
             for k in range(nb):
                 grid_bias[n_grid, k] = bias[k]
@@ -584,6 +685,7 @@ def filter_kernel(
             count = 0
             fn[:] = 0.0
             wsum[:] = 0.0
+            fsum[:] = 0.0
             C[:, :] = 0.0
         psi, theta, gamma = angles_of(L)
         for k in range(6):
@@ -618,8 +720,13 @@ def filter_kernel(
         wsum[0] += w0 * h
         wsum[1] += w1 * h
         wsum[2] += w2 * h
+        fsum[0] += f0 * h
+        fsum[1] += f1 * h
+        fsum[2] += f2 * h
         span += h
         count += 1
+        if i < n_align:
+            continue  # at rest: the state stays, the attitude with it (fine alignment)
         n1, n2, n3, m1, m2, m3 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if lookahead:
             h_n = dt_s[i + 1]

@@ -1,0 +1,50 @@
+"""Is a filter consistent? The Monte Carlo tests of Bar-Shalom, Li and Kirubarajan,
+*Estimation with Applications to Tracking and Navigation*, 2001, section 5.4: the averaged
+normalised estimation error squared (NEES) of N runs against its chi^2 band, the averaged
+normalised innovation squared (NIS) likewise, and the innovations' time autocorrelation.
+
+For N independent runs of an n-dimensional error e with the filter's covariance P, N times
+the averaged NEES mean_i e_i^T P_i^-1 e_i is chi^2(N n) when the filter is consistent, so its
+two-sided band of probability p is [chi^2_{(1-p)/2}(N n), chi^2_{(1+p)/2}(N n)] / N (eq.
+5.4.2-5); likewise the NIS with the measurement's dimension. Whitened innovations of a
+consistent filter are white: their sample autocorrelation at a lag, over N runs and K times,
+lies within +-1.96/sqrt(N K) with probability 0.95 (eq. 5.4.2-9 for large N K).
+"""
+
+import numpy as np
+
+from ins_sim.nav.chi2 import chi2_quantile
+
+PROBABILITY = 0.95
+
+
+def nees(errors, covariances):
+    """e^T P^-1 e for errors (..., n) and covariances (..., n, n)."""
+    e = np.asarray(errors, dtype=float)
+    x = np.linalg.solve(np.asarray(covariances, dtype=float), e[..., None])[..., 0]
+    return np.einsum("...i,...i->...", e, x)
+
+
+def averaged_band(n_runs, dof, probability=PROBABILITY):
+    """(low, high): the band of the average of n_runs values each chi^2(dof)."""
+    total = int(n_runs) * int(dof)
+    tail = 0.5 * (1.0 - probability)
+    return chi2_quantile(tail, total) / n_runs, chi2_quantile(1.0 - tail, total) / n_runs
+
+
+def share_inside(averaged, band):
+    """The fraction of the averaged values (K,) inside the band (low, high)."""
+    a = np.asarray(averaged, dtype=float)
+    return float(np.mean((a >= band[0]) & (a <= band[1])))
+
+
+def autocorrelation(white, lags):
+    """The sample autocorrelation of whitened innovations white (N runs, K times, m) at each
+    lag of ``lags``, pooled over runs and components: sum w(k) w(k + l) over sqrt(sum w(k)^2
+    sum w(k + l)^2). Returns (len(lags),) and the 95 % bound 1.96/sqrt(N K m)."""
+    w = np.asarray(white, dtype=float)
+    out = []
+    for lag in lags:
+        a, b = w[:, : w.shape[1] - lag], w[:, lag:]
+        out.append(float(np.sum(a * b) / np.sqrt(np.sum(a * a) * np.sum(b * b))))
+    return np.array(out), 1.96 / np.sqrt(w.shape[0] * w.shape[1] * w.shape[2])

@@ -1,0 +1,180 @@
+"""The aided navigator's parts (nav.aided, nav.filter_kernel, nav.chi2), each against
+something independent: the chi^2 quantiles against scipy; the fine alignment's heading sigma
+against the closed form of docs/studies/alignment.md; the gate against the outliers the GNSS
+simulation injected; the covariance discretisation against Van Loan's matrix exponential;
+bad settings against their one-line errors."""
+
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from aided_flight import flight
+from filter_mc import CONFIG, ERRORS, START
+from scipy.linalg import expm
+from scipy.stats import chi2
+from synth import EARTH_RATE_RADPS, helmert_g, stationary
+
+from ins_sim.exceptions import InputError
+from ins_sim.flight.gnss import simulate
+from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
+from ins_sim.nav.chi2 import chi2_cdf, chi2_quantile
+from ins_sim.nav.config import NavigatorConfig
+from ins_sim.nav.filter_kernel import _system, _transition
+from ins_sim.nav.start import StartPoint
+from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
+from ins_sim.sensors.gnss import GnssSettings
+from ins_sim.sensors.presets import PRESETS
+
+NOISE = GnssNoise(2.1, 3.6, 0.05)
+NO_FIXES = pd.DataFrame({c: np.zeros(0) for c in ("t_s", "lat_deg", "lon_deg", "alt_m")})
+
+
+@pytest.mark.parametrize("dof", [1, 3, 6, 300, 2700])
+def test_chi2_against_scipy(dof):
+    for p in (0.025, 0.5, 0.975, 1.0 - 1e-5):
+        assert chi2_quantile(p, dof) == pytest.approx(chi2.ppf(p, dof), rel=1e-8)
+    x = chi2.ppf(0.3, dof)
+    assert chi2_cdf(x, dof) == pytest.approx(0.3, rel=1e-10)
+
+
+@pytest.mark.parametrize("preset", ["navigation", "tactical"])
+def test_fine_alignment_heading_sigma_is_the_closed_form(preset):
+    """At rest, level and heading 30 deg West of North at 55.7 deg: after 180 s the filter's
+    heading sigma is that of the analytic alignment (docs/studies/alignment.md): an East gyro
+    bias d gives d/(u cos phi), the white rate noise's mean over T gives N/sqrt(T)/(u cos
+    phi), an East accelerometer bias b gives b tan(phi)/g; the turn-on biases are isotropic,
+    so their East components have the preset's sigma."""
+    lat_deg, alt_m, align_s = 55.7, 150.0, 180.0
+    sheet = PRESETS[preset]["errors"]
+    keys = ("gyro_turn_on_bias_dph", "gyro_arw_dprh", "accel_turn_on_bias_mps2")
+    errors = errors_from_mapping({k: sheet[k] for k in keys}, "test")
+    log, _ = stationary(lat_deg, alt_m, 30.0, 0.0, 0.0, align_s + 1.0)
+    result = navigate_aided(
+        corrupt_log(log, errors, 5),
+        StartPoint(lat_deg, 37.6, alt_m),
+        NavigatorConfig(method="precise", align_s=align_s),
+        NO_FIXES,
+        FilterSettings(errors, NOISE),
+    )
+    row = result.sigma.iloc[int(np.argmin(np.abs(result.sigma["t_s"] - align_s)))]
+    lat = math.radians(lat_deg)
+    u_north = EARTH_RATE_RADPS * math.cos(lat)
+    d = math.radians(sheet["gyro_turn_on_bias_dph"][0]) / 3600.0
+    n = math.radians(sheet["gyro_arw_dprh"][0]) / 60.0
+    b = sheet["accel_turn_on_bias_mps2"][0]
+    g = helmert_g(lat, alt_m)
+    closed_rad = math.sqrt((d**2 + n**2 / align_s) / u_north**2 + (b * math.tan(lat) / g) ** 2)
+    assert row["sigma_psi_arcmin"] == pytest.approx(math.degrees(closed_rad) * 60.0, rel=0.05)
+    updates = result.updates
+    during = updates["t_s"] <= align_s
+    assert set(updates["kind"][during]) == {"zero_rate", "level"}
+    # after the alignment the aircraft still stands: zero-velocity updates
+    assert set(updates["kind"][~during]) == {"zupt"}
+    assert not updates["gated"].any()
+
+
+def test_the_gate_rejects_the_injected_outliers():
+    """The GNSS simulation draws each term from its own stream, so the same seed without
+    outliers gives the same fixes but for the outliers: those are the fixes that differ."""
+    log, truth = flight(240.0)
+    clean = simulate(truth, log, GnssSettings(), 7)
+    dirty = simulate(truth, log, GnssSettings(outlier_rate=0.05, outlier_m=50.0), 7)
+    injected = ~np.isclose(clean["lat_deg"], dirty["lat_deg"], rtol=0, atol=1e-9) | ~np.isclose(
+        clean["alt_m"], dirty["alt_m"], rtol=0, atol=1e-6
+    )
+    assert injected.sum() >= 5
+    result = navigate_aided(
+        corrupt_log(log, ERRORS, 7),
+        START,
+        CONFIG,
+        dirty,
+        FilterSettings(ERRORS, NOISE),
+        truth=truth,
+    )
+    gnss = result.updates[result.updates["kind"] == "gnss"]
+    tags = np.round(dirty["t_s"].to_numpy(), 4)
+    gated = set(np.round(gnss["t_s"][gnss["gated"]].to_numpy(), 4))
+    start_s = result.navigation.frame["t_s"].iloc[0]
+    expected = {t for t in tags[injected] if t > start_s}  # fixes up to the start are unused
+    assert gated == expected
+
+
+def test_discretisation_through_a_60_s_outage():
+    """Sixty 1 s steps of Phi = E + F h + F^2 h^2/2, Qd to the same order, against Van
+    Loan's exact exp([[-F, Qc], [0, F^T]] T) over T = 60 s, for the error model of a cruise
+    at 60 m/s with a 0.5 g turn's specific force: the position sigma within 1e-3."""
+    nx = 21
+    F = np.empty((nx, nx))
+    Qc = np.empty((nx, nx))
+    C = np.eye(3)
+    fn = np.array([4.9, 0.0, 9.81])
+    noise = np.array([[1e-5] * 3, [3e-4] * 3, [0.0] * 3, [0.0] * 3])
+    gm = np.array([2e-6] * 3)
+    tau = np.array([300.0] * 3)
+    _system(
+        F,
+        Qc,
+        math.radians(55.7),
+        1000.0,
+        0.0,
+        60.0,
+        0.0,
+        C,
+        fn,
+        9.81,
+        noise,
+        gm,
+        gm * 1e3,
+        tau,
+        tau,
+    )
+    P0 = (
+        np.diag(
+            [0.3] * 3 + [0.02] * 3 + [3e-4] * 3 + [5e-6] * 3 + [1e-2] * 3 + [2e-6] * 3 + [2e-3] * 3
+        )
+        ** 2
+    )
+    Phi = np.empty((nx, nx))
+    Qd = np.empty((nx, nx))
+    _transition(F, Qc, 1.0, Phi, Qd, np.empty((nx, nx)), np.empty((nx, nx)))
+    P = P0.copy()
+    for _ in range(60):
+        P = Phi @ P @ Phi.T + Qd
+    T = 60.0
+    block = np.zeros((2 * nx, 2 * nx))
+    block[:nx, :nx] = -F
+    block[:nx, nx:] = Qc
+    block[nx:, nx:] = F.T
+    E = expm(block * T)
+    Phi_exact = E[nx:, nx:].T
+    Qd_exact = Phi_exact @ E[:nx, nx:]
+    P_exact = Phi_exact @ P0 @ Phi_exact.T + Qd_exact
+    sigma = np.sqrt(np.diag(P)[:9])
+    sigma_exact = np.sqrt(np.diag(P_exact)[:9])
+    assert sigma_exact[0] > 10 * 0.3  # the outage has grown the position error
+    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-3
+
+
+def test_settings_are_recorded_and_checked():
+    settings = FilterSettings(ERRORS, GnssNoise(2.0, 3.0, 0.1, lever_arm_m=(1, 2, 3)), smooth=True)
+    recorded = json.loads(json.dumps(settings.settings()))
+    assert recorded["gnss"]["lever_arm_m"] == [1.0, 2.0, 3.0]
+    assert recorded["smooth"] is True
+    with pytest.raises(InputError, match="sigma_h_m"):
+        GnssNoise(0.0, 3.0, 0.1)
+    with pytest.raises(InputError, match="latency_s"):
+        GnssNoise(2.0, 3.0, 0.1, latency_s=-1.0)
+
+
+def test_bad_inputs_are_one_line_errors():
+    log, truth = flight(240.0)
+    fixes = simulate(truth, log, GnssSettings(), 1)
+    settings = FilterSettings(ERRORS, NOISE)
+    backwards = fixes.iloc[::-1].reset_index(drop=True)
+    with pytest.raises(InputError, match="increasing time"):
+        navigate_aided(log, START, CONFIG, backwards, settings, truth=truth)
+    baro = NavigatorConfig(method="precise", init="truth", align_s=1.0, vertical="baro2")
+    with pytest.raises(InputError, match="vertical"):
+        navigate_aided(log, START, baro, fixes, settings, truth=truth, altimeter_m=truth["alt_m"])

@@ -20,7 +20,13 @@ from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks
 from ins_sim.files.tables import NAV_COLUMNS
 from ins_sim.nav.alignment import align, check_stationary
-from ins_sim.nav.attitude import attitude_angles, attitude_matrix, rotation_exp_into
+from ins_sim.nav.attitude import (
+    angles_of,
+    attitude_angles,
+    matmul_into,
+    matrix_into,
+    rotation_exp_into,
+)
 from ins_sim.nav.chi2 import chi2_quantile
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.earth import gravity_manual_mps2, radii_m
@@ -29,6 +35,8 @@ from ins_sim.nav.filter_kernel import (
     KIND_LEVEL,
     KIND_ZERO_RATE,
     KIND_ZUPT,
+    _mm,
+    _mmt,
     filter_kernel,
 )
 from ins_sim.nav.navigator import Navigation, alignment_samples
@@ -295,11 +303,33 @@ def _smooth(P, Ppred, Phi, x, xp, xr):
     B = np.einsum("mij,mkj->mik", P[:-1], Phi[1:]) / d[:, None, :]
     A = np.linalg.solve(scaled, np.swapaxes(B, 1, 2))
     A = np.swapaxes(A, 1, 2) / d[:, None, :]
-    for k in range(m - 2, -1, -1):
-        s[k] = xr[k] + A[k] @ (s[k + 1] + x[k + 1] - xp[k + 1])
-        Ps[k] = P[k] + A[k] @ (Ps[k + 1] - Ppred[k + 1]) @ A[k].T
-        Ps[k] = 0.5 * (Ps[k] + Ps[k].T)
+    _backward(np.ascontiguousarray(A), P, Ppred, x, xp, xr, s, Ps)
     return s, Ps
+
+
+@njit(cache=True)
+def _backward(A, P, Ppred, x, xp, xr, s, Ps):
+    """The RTS recursion from the last point back: s_k = xr_k + A_k (s_k+1 + x_k+1 -
+    xp_k+1), Ps_k = P_k + A_k (Ps_k+1 - Ppred_k+1) A_k^T."""
+    m, nx = x.shape
+    D = np.empty((nx, nx))
+    AD = np.empty((nx, nx))
+    for k in range(m - 2, -1, -1):
+        for i in range(nx):
+            acc = 0.0
+            for j in range(nx):
+                acc += A[k, i, j] * (s[k + 1, j] + x[k + 1, j] - xp[k + 1, j])
+            s[k, i] = xr[k, i] + acc
+        for i in range(nx):
+            for j in range(nx):
+                D[i, j] = Ps[k + 1, i, j] - Ppred[k + 1, i, j]
+        _mm(A[k], D, AD)
+        _mmt(AD, A[k], D)
+        for i in range(nx):
+            for j in range(i, nx):
+                value = P[k, i, j] + 0.5 * (D[i, j] + D[j, i])
+                Ps[k, i, j] = value
+                Ps[k, j, i] = value
 
 
 @njit(cache=True)
@@ -317,28 +347,41 @@ def rotations(e):
     return out
 
 
-def _corrected(table, s, rows, grid_rows, x_next):
-    """The navigation table (n, 9; rad) less the errors s interpolated to every row: from the
-    grid point k (after its updates) to the next one (before its updates, s + x there)."""
-    out = table.copy()
-    k = np.clip(np.searchsorted(grid_rows, rows, side="right") - 1, 0, len(grid_rows) - 2)
-    span = (grid_rows[k + 1] - grid_rows[k]).astype(float)
-    w = np.where(span > 0, (rows - grid_rows[k]) / np.where(span > 0, span, 1.0), 0.0)
-    at_point = rows == grid_rows[k]
-    w = np.where(at_point, 0.0, w)[:, None]
-    err = (1.0 - w) * s[k] + w * (s[k + 1] + x_next[k + 1])
-    exact_end = rows == grid_rows[-1]
-    err[exact_end] = s[-1]
-    lat, alt = out[:, 0], out[:, 2]
-    r_east, r_north = radii_m(lat)
-    out[:, 0] = lat - err[:, 1] / (r_north + alt)
-    out[:, 1] = out[:, 1] - err[:, 0] / ((r_east + alt) * np.cos(lat))
-    out[:, 2] = alt - err[:, 2]
-    out[:, 3:6] = out[:, 3:6] - err[:, 3:6]
-    L = attitude_matrix(out[:, 6], out[:, 7], out[:, 8])
-    psi, theta, gamma = attitude_angles(L @ rotations(err[:, 6:9]))
-    out[:, 6], out[:, 7], out[:, 8] = psi, theta, gamma
-    return out
+@njit(cache=True)
+def _corrected_into(table, s, x, grid_rows, out):
+    """out[i] = the navigation row table[i] (lat, lon rad, h m, V m/s, psi, theta, gamma rad)
+    less the smoothed errors s (m, 9), interpolated from grid point k (after its updates) to
+    the next one (before its updates: s + x there, x the corrections fed back)."""
+    L = np.empty((3, 3))
+    R = np.empty((3, 3))
+    M = np.empty((3, 3))
+    e = np.empty(9)
+    k = 0
+    m = grid_rows.shape[0]
+    for i in range(table.shape[0]):
+        while k < m - 2 and grid_rows[k + 1] <= i:
+            k += 1
+        if i >= grid_rows[m - 1]:
+            for j in range(9):
+                e[j] = s[m - 1, j]
+        elif i <= grid_rows[k]:
+            for j in range(9):
+                e[j] = s[k, j]
+        else:
+            w = (i - grid_rows[k]) / (grid_rows[k + 1] - grid_rows[k])
+            for j in range(9):
+                e[j] = (1.0 - w) * s[k, j] + w * (s[k + 1, j] + x[k + 1, j])
+        lat, alt = table[i, 0], table[i, 2]
+        r_east, r_north = radii_m(lat)
+        out[i, 0] = lat - e[1] / (r_north + alt)
+        out[i, 1] = table[i, 1] - e[0] / ((r_east + alt) * np.cos(lat))
+        out[i, 2] = alt - e[2]
+        for j in range(3):
+            out[i, 3 + j] = table[i, 3 + j] - e[3 + j]
+        matrix_into(table[i, 6], table[i, 7], table[i, 8], L)
+        rotation_exp_into(e[6], e[7], e[8], 1.0, R)
+        matmul_into(L, R, M)
+        out[i, 6], out[i, 7], out[i, 8] = angles_of(M)
 
 
 def navigate_aided(
@@ -555,7 +598,10 @@ def navigate_aided(
     smoothed = smoothed_sigma = smoothed_cov = None
     if smooth:
         s, Ps = _smooth(P_grid, grid_Ppred[:m], grid_Phi[:m], grid_x[:m], grid_xp[:m], grid_xr[:m])
-        table = _corrected(out, s, np.arange(n), rows, grid_x[:m])
+        table = np.empty_like(out)
+        _corrected_into(
+            out, np.ascontiguousarray(s[:, :9]), np.ascontiguousarray(grid_x[:m, :9]), rows, table
+        )
         smoothed = Navigation(alignment=alignment, frame=frame_of(table), config=config)
         # the smoothed attitude at the grid points for the angles' Jacobians
         L_s = grid_L[:m] @ rotations(s[:, 6:9])

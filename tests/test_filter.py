@@ -104,7 +104,7 @@ def test_the_gate_rejects_the_injected_outliers():
 def test_discretisation_through_a_60_s_outage():
     """Sixty 1 s steps of Phi = E + F h + F^2 h^2/2, Qd to the same order, against Van
     Loan's exact exp([[-F, Qc], [0, F^T]] T) over T = 60 s, for the error model of a cruise
-    at 60 m/s with a 0.5 g turn's specific force: the position sigma within 1e-3."""
+    at 60 m/s with a 0.5 g turn's specific force: every navigation sigma within 1e-5."""
     nx = 21
     F = np.empty((nx, nx))
     Qc = np.empty((nx, nx))
@@ -154,7 +154,7 @@ def test_discretisation_through_a_60_s_outage():
     sigma = np.sqrt(np.diag(P)[:9])
     sigma_exact = np.sqrt(np.diag(P_exact)[:9])
     assert sigma_exact[0] > 10 * 0.3  # the outage has grown the position error
-    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-3
+    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-5  # 2.8e-6 measured
 
 
 def test_settings_are_recorded_and_checked():

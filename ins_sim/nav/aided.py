@@ -42,7 +42,7 @@ from ins_sim.nav.filter_kernel import (
 from ins_sim.nav.navigator import Navigation, alignment_samples
 from ins_sim.nav.precise import CONING, start_state
 from ins_sim.nav.start import StartPoint, check_start, truth_start
-from ins_sim.sensors.error_model import SensorErrors
+from ins_sim.sensors.error_model import SensorErrors, errors_to_mapping
 
 SIGMA_COLUMNS = (
     "t_s",
@@ -131,8 +131,6 @@ class FilterSettings:
 
     def settings(self):
         """The settings as run.json records them."""
-        from ins_sim.sensors.error_model import errors_to_mapping
-
         gnss = asdict(self.gnss)
         gnss["lever_arm_m"] = list(self.gnss.lever_arm_m)
         return {

@@ -176,5 +176,5 @@ def test_bad_inputs_are_one_line_errors():
     with pytest.raises(InputError, match="increasing time"):
         navigate_aided(log, START, CONFIG, backwards, settings, truth=truth)
     baro = NavigatorConfig(method="precise", init="truth", align_s=1.0, vertical="baro2")
-    with pytest.raises(InputError, match="vertical"):
-        navigate_aided(log, START, baro, fixes, settings, truth=truth, altimeter_m=truth["alt_m"])
+    with pytest.raises(InputError, match="altimeter heights at all"):
+        navigate_aided(log, START, baro, fixes, settings, truth=truth)

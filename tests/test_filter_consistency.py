@@ -11,10 +11,15 @@ N = 100 keeps these tests near half a minute (they are marked slow)."""
 
 import numpy as np
 import pytest
-from filter_mc import monte_carlo, standard_error_of_rms
+from aided_flight import flight
+from filter_mc import ERRORS, START, errors_of, monte_carlo, standard_error_of_rms
 
 from ins_sim.analysis.consistency import autocorrelation, averaged_band, nees, share_inside
-from ins_sim.nav.aided import GnssNoise
+from ins_sim.flight.gnss import simulate
+from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
+from ins_sim.nav.config import NavigatorConfig
+from ins_sim.sensors.altimeter import Altimeter, altimeter_m
+from ins_sim.sensors.error_model import corrupt_log
 from ins_sim.sensors.gnss import GnssSettings
 
 N_RUNS = 100
@@ -98,3 +103,46 @@ def test_a_mismatched_filter_fails_the_nees_check():
     mc = monte_carlo(n_runs, gnss, NOISE, DURATION_S)
     values = nees(mc["e"][:, 1:, :3], mc["P"][:, 1:, :3, :3]).mean(axis=0)
     assert share_inside(values, averaged_band(n_runs, 3)) < 0.5
+
+
+def test_the_altimeter_holds_the_height_through_a_long_outage():
+    """The baro mode's altimeter (truth + 5 m bias + 1 m white noise) as a measurement with
+    its bias a state: through a 170 s outage the height's sigma matches the Monte Carlo RMS,
+    the bias estimate its sigma, and the altimeter's averaged NIS its chi^2 band."""
+    n_runs = 30
+    log, truth = flight(DURATION_S)
+    up, sigma_up, bias_error, sigma_bias, nis = [], [], [], [], []
+    for k in range(n_runs):
+        altimeter = Altimeter(bias_m=5.0, noise_m=1.0, seed=3000 + k)
+        config = NavigatorConfig(
+            method="precise", init="truth", align_s=1.0, vertical="baro2", altimeter=altimeter
+        )
+        gnss = GnssSettings(lever_arm_m=ARM_M, latency_s=LATENCY_S, outages=((60.0, 170.0),))
+        fixes = simulate(truth, log, gnss, 2000 + k)
+        result = navigate_aided(
+            corrupt_log(log, ERRORS, 1000 + k),
+            START,
+            config,
+            fixes,
+            FilterSettings(ERRORS, NOISE),
+            truth=truth,
+            altimeter_m=altimeter_m(truth, log.t_s, altimeter),
+        )
+        t = result.sigma["t_s"].to_numpy()
+        row = int(np.argmin(np.abs(t - 229.0)))
+        frame = result.navigation.frame
+        i = int(np.searchsorted(frame["t_s"].to_numpy(), t[row] - 1e-6))
+        j = int(np.searchsorted(truth["t_s"].to_numpy(), t[row] - 1e-6))
+        e = errors_of(frame.iloc[[i]], truth.iloc[[j]])[0]
+        up.append(e[2])
+        sigma_up.append(np.sqrt(result.covariance[row, 2, 2]))
+        bias_error.append(result.biases["altimeter_bias_m"].iloc[-1] - 5.0)
+        sigma_bias.append(result.biases["sigma_altimeter_bias_m"].iloc[-1])
+        updates = result.updates
+        nis.append(updates["nis"][updates["kind"] == "altimeter"].to_numpy())
+    tolerance = 3.0 * standard_error_of_rms(n_runs)
+    assert np.mean(sigma_up) < 1.0  # without the altimeter the free channel drifts away
+    assert abs(np.sqrt(np.mean(np.square(up))) / np.mean(sigma_up) - 1.0) < tolerance
+    assert abs(np.sqrt(np.mean(np.square(bias_error))) / np.mean(sigma_bias) - 1.0) < tolerance
+    values = np.stack(nis).mean(axis=0)
+    assert share_inside(values, averaged_band(n_runs, 1)) >= 0.9

@@ -31,6 +31,7 @@ from ins_sim.nav.chi2 import chi2_quantile
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.earth import gravity_manual_mps2, radii_m
 from ins_sim.nav.filter_kernel import (
+    KIND_ALTIMETER,
     KIND_GNSS,
     KIND_LEVEL,
     KIND_ZERO_RATE,
@@ -57,7 +58,15 @@ SIGMA_COLUMNS = (
     "sigma_gamma_arcmin",
 )
 """The filter's one-sigma errors under the names of errors.csv, prefixed ``sigma_``."""
-KINDS = {KIND_GNSS: "gnss", KIND_ZUPT: "zupt", KIND_ZERO_RATE: "zero_rate", KIND_LEVEL: "level"}
+KINDS = {
+    KIND_GNSS: "gnss",
+    KIND_ZUPT: "zupt",
+    KIND_ZERO_RATE: "zero_rate",
+    KIND_LEVEL: "level",
+    KIND_ALTIMETER: "altimeter",
+}
+MIN_ALTIMETER_SIGMA_M = 0.01
+"""The altimeter update's sigma when its noise is set to zero (its heights' 1 cm digits)."""
 GATE_PROBABILITY = 1.0 - 1e-5
 """An update whose NIS is above this quantile of chi^2(dof) is rejected: a consistent filter
 rejects one good fix in 1e5."""
@@ -264,8 +273,9 @@ def _sigma_frame(t_s, P9, L):
     )
 
 
-def _bias_frame(t_s, bias, P, i_gg, i_ga):
-    """Bias estimates (constant plus Gauss-Markov part) and sigmas in SensorErrors' units."""
+def _bias_frame(t_s, bias, P, i_gg, i_ga, i_alt):
+    """Bias estimates (constant plus Gauss-Markov part) and sigmas in SensorErrors' units,
+    then the altimeter's bias (m) in the baro modes."""
     out = {"t_s": t_s}
     for sensor, base, gm, unit, scale in (
         ("gyro", 9, i_gg, "dph", HOUR_S / DEG_RAD),
@@ -279,6 +289,9 @@ def _bias_frame(t_s, bias, P, i_gg, i_ga):
                 var += P[:, gm + k, gm + k] + 2.0 * P[:, base + k, gm + k]
             out[f"{sensor}_bias_z{k + 1}_{unit}"] = value * scale
             out[f"sigma_{sensor}_bias_z{k + 1}_{unit}"] = np.sqrt(np.maximum(var, 0.0)) * scale
+    if i_alt >= 0:
+        out["altimeter_bias_m"] = bias[:, i_alt - 9]
+        out["sigma_altimeter_bias_m"] = np.sqrt(np.maximum(P[:, i_alt, i_alt], 0.0))
     return pd.DataFrame(out)
 
 
@@ -412,8 +425,10 @@ def navigate_aided(
     settings : FilterSettings
     rate_hz, where, truth, increments
         As nav.navigator.navigate.
-    altimeter_m : None
-        The baro modes are not taken by the filter yet (InputError).
+    altimeter_m : (n,) array or None
+        For the baro modes, the altimeter's heights at every sample time (m): a measurement
+        of the height with the altimeter's noise, its constant bias a state (prior sigma the
+        altimeter's bias_m).
 
     Returns
     -------
@@ -425,11 +440,14 @@ def navigate_aided(
         raise TypeError(f"settings must be a nav.aided.FilterSettings, not {settings!r}")
     config = replace(config.with_align_s(config.align_or_default_s), method=Method.PRECISE)
     if config.aided:
-        raise InputError(
-            Parameter("vertical"),
-            f"the aided navigator takes the free vertical channel only, not "
-            f"{config.vertical.label}",
-        )
+        if altimeter_m is None or len(altimeter_m) != len(log):
+            raise InputError(
+                where,
+                f"vertical mode {config.vertical.label} needs altimeter heights at all "
+                f"{len(log)} log samples",
+            )
+        if not np.isfinite(altimeter_m).all():
+            raise InputError(where, "altimeter heights must all be finite")
     check_start(start, where)
     checks.number(rate_hz, where, "IMU rate", "Hz", 1.0, 1e5)
     n_align = alignment_samples(config.align_s, rate_hz)
@@ -444,10 +462,13 @@ def navigate_aided(
     t_all = np.asarray(log.t_s, dtype=float)
     noise, gm_g, gm_a, tau_g, tau_a, prior = _noise_model(settings.errors)
     has_gg, has_ga = bool(gm_g.any()), bool(gm_a.any())
-    nx = 15 + 3 * has_gg + 3 * has_ga
+    nx = 15 + 3 * has_gg + 3 * has_ga + int(config.aided)
     i_gg = 15 if has_gg else -1
     i_ga = (18 if has_gg else 15) if has_ga else -1
+    i_alt = nx - 1 if config.aided else -1
     P = np.zeros((nx, nx))
+    if config.aided:
+        P[i_alt, i_alt] = config.altimeter.bias_m**2
     P[9:15, 9:15] = np.diag(prior)
     if has_gg:
         P[i_gg : i_gg + 3, i_gg : i_gg + 3] = np.diag(gm_g**2)
@@ -505,7 +526,7 @@ def navigate_aided(
     m_max = n // grid_n + len(fix_t) + 3
     u_max = len(fix_t) + 2 * m_max
     gates = np.full(7, np.inf)
-    for dof in (3, 6):
+    for dof in (1, 3, 6):
         gates[dof] = chi2_quantile(GATE_PROBABILITY, dof)
     smooth = settings.smooth
     out = np.empty((n, 9))
@@ -566,6 +587,9 @@ def navigate_aided(
         upd_dof,
         upd_gated,
         upd_white,
+        np.ascontiguousarray(altimeter_m, dtype=float)[first:] if config.aided else np.empty(0),
+        max(config.altimeter.noise_m, MIN_ALTIMETER_SIGMA_M),
+        i_alt,
         smooth,
     )
     rows = grid_index[:m]
@@ -583,7 +607,7 @@ def navigate_aided(
     navigation = Navigation(alignment=alignment, frame=frame_of(out), config=config)
     P_grid = grid_P[:m]
     sigma = _sigma_frame(t_grid, P_grid[:, :9, :9], grid_L[:m])
-    biases = _bias_frame(t_grid, grid_bias[:m], P_grid, i_gg, i_ga)
+    biases = _bias_frame(t_grid, grid_bias[:m], P_grid, i_gg, i_ga, i_alt)
     updates = pd.DataFrame(
         {
             "t_s": upd_t[:u],

@@ -23,6 +23,7 @@ KIND_GNSS = 0
 KIND_ZUPT = 1
 KIND_ZERO_RATE = 2
 KIND_LEVEL = 3
+KIND_ALTIMETER = 4
 MIN_RATE_NOISE_RADPS = 1e-9
 MIN_FORCE_NOISE_MPS2 = 1e-7
 """Floors of the fine alignment's measurement noise, for a log without white noise."""
@@ -365,6 +366,9 @@ def filter_kernel(
     upd_dof,
     upd_gated,
     upd_white,
+    altimeter_m,
+    alt_sigma_m,
+    i_alt,
     store_smoother,
 ):
     """Run the aided navigator over the n samples (docs/filter.md); returns (grid points,
@@ -379,7 +383,9 @@ def filter_kernel(
     still (STILL_*). Grid points every grid_n samples and at every update; at each, the
     index of its sample, the covariance after the update (and, for the smoother, before it
     and the transition from the point before), the correction applied, the bias estimates
-    (instrument axes, rad/s then m/s^2) and L.
+    (instrument axes, rad/s then m/s^2; then the altimeter's bias, m) and L. With i_alt >= 0
+    the altimeter heights altimeter_m (n,) (sigma alt_sigma_m) update the height at every
+    grid point after the alignment, their constant bias the state i_alt.
     """
     n = omega_radps.shape[0]
     nx = P.shape[0]
@@ -625,7 +631,23 @@ def filter_kernel(
                 upd_gated[n_upd] = gated
                 n_upd += 1
                 j_fix += 1
-            # zero velocity (and zero rate in the alignment) while still
+            # the altimeter's height (the baro modes), its bias a state of its own
+            if i_alt >= 0 and i > n_align:
+                Hm = H[:1]
+                Hm[:, :] = 0.0
+                Rm = R[:1, :1]
+                Hm[0, 2] = 1.0
+                Hm[0, i_alt] = 1.0
+                Rm[0, 0] = alt_sigma_m**2
+                y[0] = state[2] + bias[i_alt - 9] - altimeter_m[i]
+                nis, gated = _measure(P, Hm, Rm, y[:1], gates[1], xhat, x, work, upd_white[n_upd])
+                upd_t[n_upd] = t_s[i]
+                upd_kind[n_upd] = KIND_ALTIMETER
+                upd_nis[n_upd] = nis
+                upd_dof[n_upd] = 1
+                upd_gated[n_upd] = gated
+                n_upd += 1
+            # zero velocity after the alignment while still
             still = False
             if i > n_align and count > 0:
                 speed = np.sqrt(state[3] ** 2 + state[4] ** 2 + state[5] ** 2)

@@ -1,5 +1,5 @@
-"""The aided navigator's parts (nav.aided, nav.filter_kernel, nav.chi2), each against
-something independent: the chi^2 quantiles against scipy; the fine alignment's heading sigma
+"""The aided navigator's parts (nav.aided, nav.filter_kernel), each against
+something independent: the fine alignment's heading sigma
 against the closed form of docs/studies/alignment.md; the gate against the outliers the GNSS
 simulation injected; the covariance discretisation against Van Loan's matrix exponential;
 bad settings against their one-line errors."""
@@ -13,13 +13,11 @@ import pytest
 from aided_flight import flight
 from filter_mc import CONFIG, ERRORS, START
 from scipy.linalg import expm
-from scipy.stats import chi2
 from synth import EARTH_RATE_RADPS, helmert_g, stationary
 
 from ins_sim.exceptions import InputError
 from ins_sim.flight.gnss import simulate
 from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
-from ins_sim.nav.chi2 import chi2_cdf, chi2_quantile
 from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.filter_kernel import _system, _transition
 from ins_sim.nav.start import StartPoint
@@ -31,14 +29,6 @@ NOISE = GnssNoise(2.1, 3.6, 0.05)
 pytestmark = pytest.mark.xdist_group("filter")
 """One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
 NO_FIXES = pd.DataFrame({c: np.zeros(0) for c in ("t_s", "lat_deg", "lon_deg", "alt_m")})
-
-
-@pytest.mark.parametrize("dof", [1, 3, 6, 300, 2700])
-def test_chi2_against_scipy(dof):
-    for p in (0.025, 0.5, 0.975, 1.0 - 1e-5):
-        assert chi2_quantile(p, dof) == pytest.approx(chi2.ppf(p, dof), rel=1e-8)
-    x = chi2.ppf(0.3, dof)
-    assert chi2_cdf(x, dof) == pytest.approx(0.3, rel=1e-10)
 
 
 @pytest.mark.parametrize("preset", ["navigation", "tactical"])

@@ -12,8 +12,7 @@ lies within +-1.96/sqrt(N K) with probability 0.95 (eq. 5.4.2-9 for large N K).
 """
 
 import numpy as np
-
-from ins_sim.nav.chi2 import chi2_quantile
+from scipy.stats import chi2
 
 PROBABILITY = 0.95
 
@@ -29,7 +28,7 @@ def averaged_band(n_runs, dof, probability=PROBABILITY):
     """(low, high): the band of the average of n_runs values each chi^2(dof)."""
     total = int(n_runs) * int(dof)
     tail = 0.5 * (1.0 - probability)
-    return chi2_quantile(tail, total) / n_runs, chi2_quantile(1.0 - tail, total) / n_runs
+    return chi2.ppf(tail, total) / n_runs, chi2.ppf(1.0 - tail, total) / n_runs
 
 
 def share_inside(averaged, band):

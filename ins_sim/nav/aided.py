@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 import pandas as pd
 from numba import njit
+from scipy.stats import chi2
 
 from ins_sim.constants import DEG_RAD, HOUR_S, IMU_RATE_HZ, SQRT_HOUR_S
 from ins_sim.exceptions import InputError, Parameter, named
@@ -27,7 +28,6 @@ from ins_sim.nav.attitude import (
     matrix_into,
     rotation_exp_into,
 )
-from ins_sim.nav.chi2 import chi2_quantile
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.earth import gravity_manual_mps2, radii_m
 from ins_sim.nav.filter_kernel import (
@@ -527,7 +527,7 @@ def navigate_aided(
     u_max = len(fix_t) + 2 * m_max
     gates = np.full(7, np.inf)
     for dof in (1, 3, 6):
-        gates[dof] = chi2_quantile(GATE_PROBABILITY, dof)
+        gates[dof] = chi2.ppf(GATE_PROBABILITY, dof)
     smooth = settings.smooth
     out = np.empty((n, 9))
     grid_index = np.empty(m_max, dtype=np.int64)

@@ -8,6 +8,8 @@ EXAMPLES = """examples:
   %(prog)s runs/takeoff --gravity jsbsim
   %(prog)s runs/turns --method precise --init truth --name floor
   %(prog)s my_log.txt --lat-deg 55.7 --lon-deg 37.6 --alt-m 150 --align-s 180
+  %(prog)s runs/takeoff --imu imu-tactical.txt --gnss gnss --smooth --name aided
+  %(prog)s runs/turns --gnss fixes.csv --gnss-sigma-m 2,4 --imu-model tactical
 """
 
 
@@ -42,8 +44,9 @@ def configure(p):
         "method",
         Method,
         "navigation algorithm: manual (the manual's Euler step) or precise (coning, sculling, "
-        "trapezoid)",
+        f"trapezoid; the only one with {flag('gnss')}, and its default)",
     )
+    p.set_defaults(method=None)
     add_choice(
         p,
         "init",
@@ -71,6 +74,36 @@ def configure(p):
         "report-NAME.html/png beside other results of the run",
     )
     p.add_argument(
+        flag("gnss"),
+        metavar="NAME|FILE",
+        help="aid the navigation with GNSS fixes (error-state Kalman filter): NAME of the run's "
+        "gnss-NAME.csv (gnss: gnss.csv), whose run.json record gives the filter's lever arm, "
+        "latency and sigmas, or any GNSS file; writes filter-NAME.csv and updates-NAME.csv too",
+    )
+    p.add_argument(
+        flag("gnss_sigma_m"),
+        metavar="H,V",
+        help="the filter's white GNSS position sigma, horizontal per axis and vertical, m "
+        "(default: the run.json record of the fixes; per-row sigmas of the file override)",
+    )
+    p.add_argument(
+        flag("gnss_vel_sigma_mps"),
+        metavar="S",
+        help="the filter's white GNSS velocity sigma per axis, m/s (default as for the position)",
+    )
+    p.add_argument(
+        flag("imu_model"),
+        metavar="PRESET|FILE.yaml",
+        help="the filter's IMU model: a preset or a YAML file of the keys of corrupt and a "
+        "scenario's sensor_errors (default: run.json's sensor_errors record of the log; needed "
+        "for the ideal imu.txt)",
+    )
+    p.add_argument(
+        flag("smooth"),
+        action="store_true",
+        help="also run the RTS smoother: nav-NAME-smoothed.csv and filter-NAME-smoothed.csv",
+    )
+    p.add_argument(
         flag("no_report"),
         action="store_true",
         help="with truth, skip report.html and report.png",
@@ -80,16 +113,36 @@ def configure(p):
 def config_of(args):
     """The nav.config.NavigatorConfig of the navigator's flags (it checks them)."""
     from ins_sim.cli.options import altimeter_of
-    from ins_sim.nav.config import NavigatorConfig
+    from ins_sim.nav.config import Method, NavigatorConfig
 
+    default = Method.PRECISE if args.gnss is not None else Method.MANUAL
     return NavigatorConfig(
-        method=args.method,
+        method=args.method or default,
         gravity=args.gravity,
         vertical=args.vertical,
         altimeter=altimeter_of(args),
         init=args.init,
         align_s=args.align_s,
     )
+
+
+def aiding_of(args):
+    """The GNSS parameters of navigate from the flags (the library checks the values)."""
+    from ins_sim.exceptions import Parameter
+    from ins_sim.files import checks
+
+    def numbers(key):
+        text = getattr(args, key)
+        return None if text is None else tuple(checks.numbers_from_text(text, Parameter(key)))
+
+    vel = numbers("gnss_vel_sigma_mps")
+    return {
+        "gnss": args.gnss,
+        "gnss_sigma_m": numbers("gnss_sigma_m"),
+        "gnss_vel_sigma_mps": vel[0] if vel is not None and len(vel) == 1 else vel,
+        "imu_model": args.imu_model,
+        "smooth": args.smooth,
+    }
 
 
 def run(args):
@@ -105,4 +158,5 @@ def run(args):
         out=args.out,
         name=args.name,
         report=not args.no_report,
+        **aiding_of(args),
     )

@@ -26,11 +26,20 @@ RESULT_FILES = {
     "summary": "summary.json",
     "report_html": "report.html",
     "report_png": "report.png",
+    "filter": "filter.csv",
+    "updates": "updates.csv",
+    "smoothed": "nav-smoothed.csv",
+    "smoothed_filter": "filter-smoothed.csv",
     "manifest": "result.json",
 }
-"""Files of one navigation result; with a result name NAME each takes the suffix -NAME. The
-manifest lists the others with their digests and is put in place first: a set is whole when
-its files match it."""
+"""Files of one navigation result; with a result name NAME each takes the suffix -NAME before
+a SMOOTHED suffix (nav-NAME.csv, nav-NAME-smoothed.csv). An aided navigation adds filter.csv
+and updates.csv, and with its smoother the smoothed trajectory and its sigmas. The manifest
+lists the others with their digests and is put in place first: a set is whole when its files
+match it."""
+SMOOTHED = "-smoothed"
+"""The suffix of the smoother's files; a result name may not end in it (nav-smoothed.csv would
+be the smoothed trajectory of the unnamed result and the navigation named "smoothed")."""
 DIGEST_CHARS = 16
 """Hex digits of SHA-256 kept in a flight's identity and a manifest (64 bits)."""
 TRUTH_DECIMALS = {"heading_deg": 8, "vc_mps": 4, "h_agl_m": 4}
@@ -57,10 +66,18 @@ def result_paths(out_dir, name=None):
     (checks.check_name) gives nav-NAME.csv, errors-NAME.csv and so on."""
     if name is not None:
         checks.check_name(name, Parameter("name"), "result name")
+        if name == SMOOTHED[1:] or name.endswith(SMOOTHED):
+            raise InputError(
+                Parameter("name"),
+                f"result name {name!r} may not end in {SMOOTHED[1:]!r}: it would name the "
+                "smoother's files of another result",
+            )
     paths = {}
     for kind, file_name in RESULT_FILES.items():
         stem, ext = file_name.split(".")
-        paths[kind] = Path(out_dir) / (f"{stem}-{name}.{ext}" if name else file_name)
+        base = stem.removesuffix(SMOOTHED)
+        suffix = stem[len(base) :]
+        paths[kind] = Path(out_dir) / (f"{base}-{name}{suffix}.{ext}" if name else file_name)
     return paths
 
 
@@ -129,9 +146,12 @@ def check_result(nav_path):
 
 
 def result_name_of(nav_path):
-    """The result name of a navigation file: NAME for nav-NAME.csv, None for nav.csv (the
-    inverse of result_paths); a file of another name is its own stem."""
+    """The result name of a navigation file: NAME for nav-NAME.csv and nav-NAME-smoothed.csv,
+    None for nav.csv and nav-smoothed.csv (the inverse of result_paths); a file of another name
+    is its own stem."""
     stem = Path(nav_path).stem
+    if stem.startswith("nav") and stem.endswith(SMOOTHED):
+        stem = stem.removesuffix(SMOOTHED)
     if stem == "nav":
         return None
     return stem[len("nav-") :] if stem.startswith("nav-") else stem

@@ -52,6 +52,8 @@ class NavigateInput:
     rate_hz: float
     flight_id: str | None = None
     increments: str = "integrating"
+    run_dir: Path | None = None
+    """The run directory whose run.json ``settings`` are (None for a bare log)."""
 
 
 def _start(given, settings, settings_path, imu_path):
@@ -185,6 +187,7 @@ def resolve(path=None, imu=None, lat_deg=None, lon_deg=None, alt_m=None, align_s
         rate_hz=rate_hz_of(settings, settings_path),
         flight_id=own_id,
         increments=increments_of(settings, settings_path),
+        run_dir=run_dir if path.is_dir() else None,
     )
 
 

@@ -14,7 +14,7 @@ import textwrap
 
 from matplotlib.colors import to_hex
 
-from ins_sim.report import captions, panels, plots, text
+from ins_sim.report import bands, captions, panels, plots, text
 from ins_sim.report import settings_tables as st
 
 STYLE = """
@@ -177,12 +177,50 @@ def overview_notes(settings, navigation, summary):
     return wrapped + [""] + text.format_summary(summary)
 
 
-def build(scored, settings, navigation):
+def aided_html(err, aided, title):
+    """The page's section of an aided navigation: what the filter ran with and its updates,
+    the share of time each error lies inside 3 sigma (filter and smoother), and the picture
+    of each error inside its band (bands.bands_png). ``aided``: app.aided_result.AidedPart."""
+    from ins_sim.scoring.inside_sigma import K_SIGMA
+
+    png, _ = bands.bands_png(
+        err,
+        aided.filtered.sigma,
+        aided.outages,
+        aided.rejected_fix_t_s(),
+        aided.shares or {},
+        title,
+        K_SIGMA,
+    )
+    columns = [p.column for p in bands.PANELS]
+    rows = [
+        [label] + ["-" if shares.get(c) is None else f"{100.0 * shares[c]:.1f}" for c in columns]
+        for label, shares in (("filter", aided.shares), ("smoother", aided.smoothed_shares))
+        if shares
+    ]
+    lines = "".join(f"<p>{html.escape(line)}</p>" for line in aided.setting_lines())
+    caption = (
+        f"Each error of errors.csv (black) inside plus and minus {K_SIGMA:g} times the sigma the "
+        "filter reports for it (blue band, filter.csv); GNSS outages shaded orange, fixes the "
+        "innovation gate rejected as dashed red lines. A consistent filter keeps each error "
+        f"inside its band about 99.7 % of the time; the title of each panel gives the share."
+    )
+    return (
+        lines
+        + f"<p>Share of time inside {K_SIGMA:g} sigma, %:</p>"
+        + html_table(["", *columns], rows, numeric_from=1)
+        + f"<figure>{img(png, 'errors inside their bands')}"
+        + f"<figcaption><b>What you see.</b> {html.escape(caption)}</figcaption></figure>"
+    )
+
+
+def build(scored, settings, navigation, aided=None):
     """(report.html text, report.png bytes) of one scored result.
 
     scored: scoring.nav_errors.Scored (matched rows, errors, summary); settings: run.json (may
     be empty); navigation: the navigator's settings (method, gravity, vertical, align_s,
-    init, name, imu).
+    init, name, imu); aided: app.aided_result.AidedPart of an aided navigation (its section
+    of the page, aided_html), None for a plain one.
     """
     truth_rows, nav_rows, err, summary = (
         scored.truth_rows,
@@ -220,6 +258,16 @@ def build(scored, settings, navigation):
                 phases_html(settings, summary["t_start_s"], summary["t_end_s"], colours),
             ),
             ("Plots", f'<div class="panels">\n{figures}\n</div>'),
+            *(
+                []
+                if aided is None
+                else [
+                    (
+                        "Aided navigation: errors and the filter's sigma",
+                        aided_html(err, aided, title),
+                    )
+                ]
+            ),
             ("Settings", settings_html(settings, navigation, summary["t_start_s"])),
         ],
     )

@@ -65,7 +65,7 @@ def _y_limit(error, band):
 
 
 def bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma):
-    """The Figure of PANELS and the display unit of each panel {column: unit}.
+    """The Figure of PANELS.
 
     err: errors.csv's rows (t_s, nav_time_s and the error columns); sigma: filter.csv's rows
     (t_s and the sigma columns); outages_s: [(start, end)] of t_s without fixes; rejected_t_s:
@@ -79,14 +79,12 @@ def bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma):
     sigma_tau = (sigma["t_s"].to_numpy(dtype=float) - offset_s) * factor
     fig = plots.new_figure(FIGURE_IN, MARGINS)
     grid = fig.add_gridspec(3, 3)
-    units = {}
     for i, panel in enumerate(PANELS):
         ax = fig.add_subplot(grid[i // 3, i % 3])
         plots.plain(ax)
         error = err[panel.column].to_numpy(dtype=float)
         band = k_sigma * sigma[panel.sigma_column].to_numpy(dtype=float)
         unit, scale = plots.display_unit(panel.kind, [_y_limit(error, band) / Y_ROOM])
-        units[panel.column] = unit
         index = plots.stride_index(len(band))
         ax.fill_between(sigma_tau[index], -band[index] * scale, band[index] * scale, **BAND_STYLE)
         for start_s, end_s in outages_s:
@@ -112,10 +110,11 @@ def bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma):
     ]
     fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.955), ncol=4)
     fig.suptitle(title, y=0.99)
-    return fig, units
+    return fig
 
 
 def bands_png(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma):
-    """(PNG bytes, {column: unit}) of bands_figure."""
-    fig, units = bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma)
-    return plots.png_bytes(fig), units
+    """The PNG bytes of bands_figure."""
+    return plots.png_bytes(
+        bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma)
+    )

@@ -183,7 +183,7 @@ def aided_html(err, aided, title):
     of each error inside its band (bands.bands_png). ``aided``: app.aided_result.AidedPart."""
     from ins_sim.scoring.inside_sigma import K_SIGMA
 
-    png, _ = bands.bands_png(
+    png = bands.bands_png(
         err,
         aided.filtered.sigma,
         aided.outages,

@@ -7,6 +7,8 @@ gives fly, navigate and score as ``ins_sim.fly``, ``ins_sim.navigate`` and ``ins
     result = ins_sim.navigate("runs/takeoff", gravity="jsbsim")
     result.frame            # the trajectory, indexed by time t_s
     result.scored.summary   # errors against truth.csv
+    aided = ins_sim.navigate("runs/takeoff", imu="imu-tactical.txt", gnss="gnss", smooth=True)
+    aided.aided.shares      # share of time each error lies inside the filter's 3 sigma
 """
 
 from ins_sim.app.fly import FlownRun, fly

@@ -44,7 +44,7 @@ def configure(p):
         "method",
         Method,
         "navigation algorithm: manual (the manual's Euler step) or precise (coning, sculling, "
-        f"trapezoid; the only one with {flag('gnss')}, and its default)",
+        f"trapezoid; the only method {flag('gnss')} runs, and its default there)",
     )
     p.set_defaults(method=None)
     add_choice(

@@ -99,8 +99,8 @@ def gnss_path_of(inp, gnss):
     if not path.is_file():
         raise InputError(
             Parameter("gnss"),
-            f"no GNSS fixes named {text!r}: {path} does not exist (make them with python -m "
-            f"ins_sim gnss {folder} --name {text}, or give a GNSS file)",
+            f"no GNSS fixes named {text!r}: {path} does not exist (make them with the gnss "
+            f"command, named {text!r}, or give a GNSS file)",
         )
     return path, text if text in _records(inp) else None
 

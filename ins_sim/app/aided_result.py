@@ -94,15 +94,17 @@ class AidedPart:
             document["smoothed_inside_3sigma"] = self.smoothed_shares
         return document
 
-    def setting_lines(self):
-        """What navigate prints of the filter's input and updates."""
+    def setting_lines(self, full_path=True):
+        """What navigate prints of the filter's input and updates (the GNSS file by its path,
+        or with ``full_path`` False by its name, as the report shows it)."""
         a = self.aiding
         counts = self.counts()
         used = ", ".join(
             f"{kind} {c['updates']} ({c['gated']} gated)" for kind, c in counts.items()
         )
+        shown = a.gnss_path if full_path else a.gnss_path.name
         lines = [
-            f"aided by {a.gnss_path} ({len(a.fixes)} fixes; noise from {a.gnss_source}: sigma "
+            f"aided by {shown} ({len(a.fixes)} fixes; noise from {a.gnss_source}: sigma "
             f"{a.sigma_m[0]:g} m horizontal, {a.sigma_m[1]:g} m vertical, {a.vel_sigma_mps:g} m/s; "
             f"lever arm {', '.join(f'{x:g}' for x in a.lever_arm_m)} m, latency "
             f"{a.latency_s:g} s); IMU model {a.model_source}",

@@ -33,6 +33,9 @@ from ins_sim.sensors.gnss import MAX_SIGMA_M, MAX_VEL_SIGMA_MPS, settings_from_m
 from ins_sim.sensors.presets import PRESETS
 
 YAML_SUFFIXES = (".yaml", ".yml")
+UNUSED_VEL_SIGMA_MPS = 1.0
+"""The velocity sigma the filter is given for a file without velocities: it has no velocity
+to weigh, but nav.aided.GnssNoise takes a positive sigma (m/s)."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,7 @@ class Aiding:
         return GnssNoise(
             sigma_h_m=self.sigma_m[0],
             sigma_v_m=self.sigma_m[1],
-            vel_sigma_mps=self.vel_sigma_mps,
+            vel_sigma_mps=self.vel_sigma_mps or UNUSED_VEL_SIGMA_MPS,
             lever_arm_m=self.lever_arm_m,
             latency_s=self.latency_s,
         )

@@ -6,7 +6,8 @@ attitude psi, theta, gamma), titled with the share of time the error lies inside
 (scoring.inside_sigma).
 
 Times are navigation times (s from the first navigated sample), as in report.png: a file's
-t_s less the offset of errors.csv's first row. The error and its band share one display unit
+t_s less the offset of errors.csv's first row; the band covers the navigated times only (not
+the fine alignment's before them). The error and its band share one display unit
 (plots.UNITS); the y axis spans the error and the band up to their Y_QUANTILE, so that the
 filter's large starting sigma does not flatten the rest of the run.
 """
@@ -28,6 +29,9 @@ BAND_STYLE = {"color": "tab:blue", "alpha": 0.22, "linewidth": 0}
 ERROR_STYLE = {"color": "black", "linewidth": 0.8}
 OUTAGE_STYLE = {"color": "tab:orange", "alpha": 0.18, "linewidth": 0}
 REJECTED_STYLE = {"color": "tab:red", "linewidth": 0.7, "linestyle": "--"}
+TIME_SLACK_S = 1e-4
+"""The band is drawn over the grid's times within the navigated ones, to this slack (s): the
+fine alignment's sigmas before them are not the navigation's."""
 
 
 @dataclass(frozen=True)
@@ -76,14 +80,21 @@ def bands_figure(err, sigma, outages_s, rejected_t_s, shares, title, k_sigma):
     offset_s = float(err["t_s"].iloc[0] - nav_time_s[0]) if len(err) else 0.0
     factor, label = plots.time_scale(nav_time_s)
     tau = nav_time_s * factor
-    sigma_tau = (sigma["t_s"].to_numpy(dtype=float) - offset_s) * factor
+    sigma_t_s = sigma["t_s"].to_numpy(dtype=float)
+    shown = (
+        (sigma_t_s >= err["t_s"].iloc[0] - TIME_SLACK_S)
+        & (sigma_t_s <= err["t_s"].iloc[-1] + TIME_SLACK_S)
+        if len(err)
+        else np.zeros(len(sigma_t_s), dtype=bool)
+    )
+    sigma_tau = (sigma_t_s[shown] - offset_s) * factor
     fig = plots.new_figure(FIGURE_IN, MARGINS)
     grid = fig.add_gridspec(3, 3)
     for i, panel in enumerate(PANELS):
         ax = fig.add_subplot(grid[i // 3, i % 3])
         plots.plain(ax)
         error = err[panel.column].to_numpy(dtype=float)
-        band = k_sigma * sigma[panel.sigma_column].to_numpy(dtype=float)
+        band = k_sigma * sigma[panel.sigma_column].to_numpy(dtype=float)[shown]
         unit, scale = plots.display_unit(panel.kind, [_y_limit(error, band) / Y_ROOM])
         index = plots.stride_index(len(band))
         ax.fill_between(sigma_tau[index], -band[index] * scale, band[index] * scale, **BAND_STYLE)

@@ -198,7 +198,8 @@ def aided_html(err, aided, title):
         for label, shares in (("filter", aided.shares), ("smoother", aided.smoothed_shares))
         if shares
     ]
-    lines = "".join(f"<p>{html.escape(line)}</p>" for line in aided.setting_lines())
+    said = aided.setting_lines(full_path=False)
+    lines = "".join(f"<p>{html.escape(line)}</p>" for line in said)
     caption = (
         f"Each error of errors.csv (black) inside plus and minus {K_SIGMA:g} times the sigma the "
         "filter reports for it (blue band, filter.csv); GNSS outages shaded orange, fixes the "

@@ -1,0 +1,112 @@
+"""``navigate --gnss`` end to end on a stationary run with 1 Hz fixes and the tactical log: the
+files beside nav-NAME.csv and their columns (docs/formats.md), the share of time inside 3
+sigma that navigate prints and summary.json records counted again here from errors-NAME.csv
+and filter-NAME.csv with pandas, and the same bytes from the same inputs."""
+
+import json
+import shutil
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ins_sim.app import corrupt as corrupt_app
+from ins_sim.app import gnss as gnss_app
+from ins_sim.app.aided_result import UPDATE_COLUMNS
+from ins_sim.sensors.error_model import errors_from_mapping
+from ins_sim.sensors.gnss import GnssSettings
+
+SIGMA_COLUMNS = [
+    "sigma_north_m",
+    "sigma_east_m",
+    "sigma_up_m",
+    "sigma_v_east_mps",
+    "sigma_v_north_mps",
+    "sigma_v_up_mps",
+    "sigma_psi_arcmin",
+    "sigma_theta_arcmin",
+    "sigma_gamma_arcmin",
+]
+"""docs/formats.md's sigma columns, written out here rather than taken from the code."""
+
+
+@pytest.fixture(scope="module")
+def aided_dir(tmp_path_factory, make_run):
+    """A stationary run (180 s alignment, 60 s of navigation) with gnss.csv and imu-tactical.txt."""
+    run = make_run(tmp_path_factory.mktemp("e2e") / "run", duration_s=240.0)
+    gnss_app.write_gnss(run, GnssSettings(sigma_m=(1.0, 2.0), vel_sigma_mps=0.05), seed=2)
+    corrupt_app.run(
+        run, errors=errors_from_mapping({"preset": "tactical"}, "test"), seed=1, preset="tactical"
+    )
+    return run
+
+
+def _navigate(run_cli, run, name, *more):
+    status, out, err = run_cli(
+        "navigate", run, "--imu", "imu-tactical.txt", "--gnss", "gnss", "--name", name, *more
+    )
+    assert status == 0, err
+    return out
+
+
+def share_by_hand(errors, sigma, column):
+    """|error| <= 3 sigma over the times both tables hold, the last sigma row of a time."""
+    s = sigma.assign(key=(sigma["t_s"] * 1e4).round().astype(np.int64))
+    s = s.drop_duplicates("key", keep="last")
+    e = errors.assign(key=(errors["t_s"] * 1e4).round().astype(np.int64))
+    both = e.merge(s, on="key", suffixes=("", "_grid"))
+    return float((both[column].abs() <= 3.0 * both["sigma_" + column]).mean())
+
+
+@pytest.mark.slow
+def test_the_filter_s_files_their_columns_and_shares(aided_dir, run_cli):
+    out = _navigate(run_cli, aided_dir, "aided", "--smooth")
+    names = {p.name for p in aided_dir.iterdir()}
+    for name in (
+        "nav-aided.csv",
+        "filter-aided.csv",
+        "updates-aided.csv",
+        "nav-aided-smoothed.csv",
+        "filter-aided-smoothed.csv",
+        "errors-aided.csv",
+        "summary-aided.json",
+        "report-aided.html",
+        "result-aided.json",
+    ):
+        assert name in names, name
+    sigma = pd.read_csv(aided_dir / "filter-aided.csv")
+    assert list(sigma.columns[:10]) == ["t_s", *SIGMA_COLUMNS]
+    assert (sigma[SIGMA_COLUMNS] > 0).all().all()
+    assert list(pd.read_csv(aided_dir / "filter-aided-smoothed.csv").columns[:10]) == [
+        "t_s",
+        *SIGMA_COLUMNS,
+    ]
+    nav = pd.read_csv(aided_dir / "nav-aided.csv")
+    assert list(pd.read_csv(aided_dir / "nav-aided-smoothed.csv").columns) == list(nav.columns)
+    updates = pd.read_csv(aided_dir / "updates-aided.csv")
+    assert list(updates.columns) == list(UPDATE_COLUMNS)
+    assert set(updates["gated"].unique()) <= {0, 1}
+    fixes = pd.read_csv(aided_dir / "gnss.csv")
+    gnss_rows = updates[updates["kind"].astype(str).str.contains("gnss")]
+    assert 0 < len(gnss_rows) <= len(fixes)
+    errors = pd.read_csv(aided_dir / "errors-aided.csv")
+    summary = json.loads((aided_dir / "summary-aided.json").read_text())
+    shares = summary["aided"]["inside_3sigma"]
+    for column in ("north_m", "east_m", "up_m", "v_east_mps", "psi_arcmin", "gamma_arcmin"):
+        assert shares[column] == pytest.approx(share_by_hand(errors, sigma, column), abs=1e-12)
+        assert f"{column.rsplit('_', 1)[0]} {100.0 * shares[column]:.1f} %" in out
+    manifest = json.loads((aided_dir / "result-aided.json").read_text())
+    assert manifest["aided"]["gnss_sigma_m"] == [1.0, 2.0]
+    assert manifest["aided"]["imu_model"] == "run.json sensor_errors.tactical"
+    assert "filter-aided.csv" in manifest["files"]
+    assert "Aided navigation" in (aided_dir / "report-aided.html").read_text()
+
+
+def test_same_inputs_give_the_same_bytes(aided_dir, tmp_path, run_cli):
+    copy = tmp_path / "copy"
+    shutil.copytree(aided_dir, copy)
+    for run in (aided_dir, copy):
+        _navigate(run_cli, run, "same", "--smooth", "--no-report")
+    for name in ("nav", "filter", "updates", "errors", "summary", "result"):
+        for path in aided_dir.glob(f"{name}-same*"):
+            assert path.read_bytes() == (copy / path.name).read_bytes(), path.name

@@ -1,7 +1,8 @@
 """``navigate --gnss`` end to end on a stationary run with 1 Hz fixes and the tactical log: the
 files beside nav-NAME.csv and their columns (docs/formats.md), the share of time inside 3
 sigma that navigate prints and summary.json records counted again here from errors-NAME.csv
-and filter-NAME.csv with pandas, and the same bytes from the same inputs."""
+and filter-NAME.csv with pandas, a filter told a better IMU than the log's failing that check,
+the Python call giving what the files hold, and the same bytes from the same inputs."""
 
 import json
 import shutil
@@ -110,3 +111,32 @@ def test_same_inputs_give_the_same_bytes(aided_dir, tmp_path, run_cli):
     for name in ("nav", "filter", "updates", "errors", "summary", "result"):
         for path in aided_dir.glob(f"{name}-same*"):
             assert path.read_bytes() == (copy / path.name).read_bytes(), path.name
+
+
+def test_a_filter_told_a_better_imu_than_the_log_s_fails_the_share_check(aided_dir, run_cli):
+    """The check can fail: the tactical log navigated by a filter told it is navigation grade
+    (biases 100 times smaller) leaves its 3 sigma bands, where the matched filter does not."""
+    shares = {}
+    for name, more in (("matched", ()), ("told_better", ("--imu-model", "navigation"))):
+        _navigate(run_cli, aided_dir, name, "--no-report", *more)
+        errors = pd.read_csv(aided_dir / f"errors-{name}.csv")
+        sigma = pd.read_csv(aided_dir / f"filter-{name}.csv")
+        shares[name] = {c: share_by_hand(errors, sigma, c) for c in ("up_m", "v_up_mps")}
+    assert min(shares["matched"].values()) >= 0.99, shares
+    assert max(shares["told_better"].values()) < 0.5, shares
+
+
+def test_the_python_call_gives_what_the_files_hold(aided_dir, run_cli):
+    import ins_sim
+
+    _navigate(run_cli, aided_dir, "cli", "--no-report")
+    result = ins_sim.navigate(aided_dir, imu="imu-tactical.txt", gnss="gnss", imu_model="tactical")
+    assert result.navigation.config.method.label == "precise"
+    written = pd.read_csv(aided_dir / "filter-cli.csv")  # the run.json record is the preset
+    sigma = result.aided.filtered.sigma
+    np.testing.assert_allclose(
+        sigma[SIGMA_COLUMNS].to_numpy(), written[SIGMA_COLUMNS].to_numpy(), rtol=0, atol=1e-4
+    )
+    errors = result.errors.reset_index()
+    for column, share in result.aided.shares.items():
+        assert share == share_by_hand(errors, sigma, column)

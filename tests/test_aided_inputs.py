@@ -122,6 +122,7 @@ def _written(run):
         (["--gnss", "gnss", "--method", "manual"], "--method: aided navigation (--gnss) runs on"),
         (["--gnss", "gnss", "--name", "a-smoothed"], "--name: result name 'a-smoothed' may not"),
         (["--gnss", "absent.csv"], "absent.csv: no such GNSS file"),
+        (["--gnss", "gnss", "--vertical", "baro2"], "--vertical: the aided navigator takes the"),
         (["--smooth"], "--smooth: is a setting of aided navigation: give --gnss too"),
         (["--imu-model", "tactical"], "--imu-model: is a setting of aided navigation"),
     ],
@@ -243,6 +244,8 @@ def test_the_band_picture_shows_each_error_in_its_band(aided_run):
         assert f"{100 * share:.1f} %" in ax.get_title()
         band = ax.collections[0].get_paths()[0].vertices[:, 1]
         assert band.max() == pytest.approx(3.0 * sigma[panel.sigma_column].max(), rel=1e-9)
+        (outage,) = ax.patches  # t_s 10 to 20 s, navigation time 5 to 15 s
+        assert (outage.get_x(), outage.get_x() + outage.get_width()) == (5.0, 15.0)
         dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
         assert sorted(line.get_xdata()[0] for line in dashed) == [2.0, 7.0]  # nav time
     html_a = page.aided_html(errors, part, "t")

@@ -18,15 +18,10 @@ UPDATE_COLUMNS = ("t_s", "nis", "dof", "gated", "kind")
 
 
 def filter_decimals(columns):
-    """Digits after the point of filter.csv's columns by their unit: 0.1 mm, 1 um/s, 1e-7
-    arcmin, 1e-6 deg/h, 1e-9 m/s^2 (0.1 ug) and 1e-3 ppm."""
-    by_unit = {"_m": 4, "_mps": 6, "_arcmin": 7, "_dph": 6, "_mps2": 9, "_ppm": 3, "_s": 4}
-    digits = {}
-    for c in columns:
-        for suffix, places in by_unit.items():
-            if c.endswith(suffix):
-                digits[c] = places
-    return digits
+    """Digits after the point of filter.csv's columns by their unit: 0.1 ms, 0.1 mm, 1 um/s,
+    1e-7 arcmin, 1e-6 deg/h and 1e-9 m/s^2 (0.1 ug)."""
+    by_unit = {"_s": 4, "_m": 4, "_mps": 6, "_arcmin": 7, "_dph": 6, "_mps2": 9}
+    return {c: places for c in columns for suffix, places in by_unit.items() if c.endswith(suffix)}
 
 
 @dataclass(frozen=True)
@@ -43,19 +38,20 @@ class AidedPart:
 
     @property
     def filter_table(self):
-        """filter.csv: the sigma grid's rows with the bias estimates and their sigmas (on the
-        same grid, or the latest before each row when the filter keeps them on another)."""
-        return merged_on_grid(self.filtered.sigma, self.filtered.biases)
+        """filter.csv: the sigma grid's rows with the bias estimates and their sigmas, which
+        the filter gives on the same grid (nav.aided.AidedNavigation)."""
+        sigma, biases = self.filtered.sigma, self.filtered.biases
+        if not np.array_equal(tables.time_keys(sigma["t_s"]), tables.time_keys(biases["t_s"])):
+            raise ValueError("the filter's sigmas and biases are not on one grid")
+        extra = biases.drop(columns="t_s").reset_index(drop=True)
+        return pd.concat([sigma.reset_index(drop=True), extra], axis=1)
 
     @property
     def updates_table(self):
         """updates.csv: one row per measurement update in time order (UPDATE_COLUMNS)."""
-        updates = self.filtered.updates
-        table = updates[[c for c in UPDATE_COLUMNS if c in updates.columns]].copy()
-        if "gated" in table.columns:
-            table["gated"] = table["gated"].astype(bool)
-        if "dof" in table.columns:
-            table["dof"] = table["dof"].astype(np.int64)
+        table = self.filtered.updates[list(UPDATE_COLUMNS)].copy()
+        table["gated"] = table["gated"].astype(bool)
+        table["dof"] = table["dof"].astype(np.int64)
         return table
 
     def counts(self):
@@ -135,23 +131,6 @@ def share_line(label, shares):
     ]
     return f"share of time inside {inside_sigma.K_SIGMA:g} sigma of the {label}: " + ", ".join(
         parts
-    )
-
-
-def merged_on_grid(sigma, biases):
-    """The columns of ``biases`` beside those of ``sigma`` at sigma's times (both DataFrames
-    with t_s): joined row by row when their times agree, else the latest biases row at or
-    before each sigma row."""
-    if len(sigma) == len(biases) and np.array_equal(
-        tables.time_keys(sigma["t_s"]), tables.time_keys(biases["t_s"])
-    ):
-        extra = biases.drop(columns="t_s").reset_index(drop=True)
-        return pd.concat([sigma.reset_index(drop=True), extra], axis=1)
-    return pd.merge_asof(
-        sigma.sort_values("t_s", kind="stable"),
-        biases.sort_values("t_s", kind="stable"),
-        on="t_s",
-        direction="backward",
     )
 
 

@@ -60,6 +60,8 @@ def test_the_matched_filter_is_told_what_run_json_records(aided_run):
         a.gnss_source == "run.json gnss.gnss"
         and a.model_source == "run.json sensor_errors.tactical"
     )
+    by_file = aiding.resolve(_input(aided_run), "gnss.csv")  # the run's file by its bare name
+    assert by_file.gnss_path == aided_run / "gnss.csv" and by_file.gnss_source == a.gnss_source
     assert len(a.fixes) == len((aided_run / "gnss.csv").read_text().splitlines()) - 1
 
 

@@ -85,7 +85,8 @@ class Aiding:
 
 def gnss_path_of(inp, gnss):
     """(path, run.json name or None) of the GNSS file ``gnss``: a NAME of the run's
-    gnss-NAME.csv, or the path of a file (one holding a '/' or ending in .csv)."""
+    gnss-NAME.csv, or the path of a file (one holding a '/' or ending in .csv); a bare file
+    name not in the working folder is looked for in the run's folder."""
     if not isinstance(gnss, (str, Path)):
         raise InputError(
             Parameter("gnss"), f"expected a GNSS name or file, found {checks.shown(gnss)}"
@@ -94,8 +95,10 @@ def gnss_path_of(inp, gnss):
     folder = inp.run_dir or inp.imu_path.parent
     if isinstance(gnss, Path) or "/" in text or text.endswith(".csv"):
         path = Path(gnss)
+        if not path.is_file() and len(path.parts) == 1 and (folder / path).is_file():
+            path = folder / path
         if not path.is_file():
-            raise InputError(path, "no such GNSS file")
+            raise InputError(path, f"no such GNSS file (here or in {folder})")
         return path, _recorded_name(inp, path)
     checks.check_name(text, Parameter("gnss"), "GNSS name")
     path = folder / runs.gnss_file_name(text)

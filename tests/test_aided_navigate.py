@@ -116,14 +116,22 @@ def test_same_inputs_give_the_same_bytes(aided_dir, tmp_path, run_cli):
 def test_a_filter_told_a_better_imu_than_the_log_s_fails_the_share_check(aided_dir, run_cli):
     """The check can fail: the tactical log navigated by a filter told it is navigation grade
     (biases 100 times smaller) leaves its 3 sigma bands, where the matched filter does not."""
-    shares = {}
+    shares, notes = {}, {}
     for name, more in (("matched", ()), ("told_better", ("--imu-model", "navigation"))):
-        _navigate(run_cli, aided_dir, name, "--no-report", *more)
+        out = _navigate(run_cli, aided_dir, name, "--no-report", *more)
+        notes[name] = {
+            named
+            for line in out.splitlines()
+            if line.startswith("note: under 90 % of the time inside 3 sigma (")
+            for named in line.split("(", 1)[1].split(")", 1)[0].split(", ")
+        }
         errors = pd.read_csv(aided_dir / f"errors-{name}.csv")
         sigma = pd.read_csv(aided_dir / f"filter-{name}.csv")
         shares[name] = {c: share_by_hand(errors, sigma, c) for c in ("up_m", "v_up_mps")}
     assert min(shares["matched"].values()) >= 0.99, shares
     assert max(shares["told_better"].values()) < 0.5, shares
+    assert {"filter up", "filter v_up"} <= notes["told_better"], notes
+    assert not {"filter up", "filter v_up"} & notes["matched"], notes
 
 
 def test_the_python_call_gives_what_the_files_hold(aided_dir, run_cli):

@@ -115,11 +115,23 @@ class AidedPart:
         return lines
 
     def share_lines(self):
-        """The shares of time inside 3 sigma, filtered and smoothed (none without truth)."""
-        lines = []
+        """The shares of time inside 3 sigma, filtered and smoothed (none without truth), and
+        a note naming those under inside_sigma.LOW_SHARE."""
+        lines, low = [], []
         for label, shares in (("filter", self.shares), ("smoother", self.smoothed_shares)):
             if shares:
                 lines.append(share_line(label, shares))
+                low += [
+                    f"{label} {c.rsplit('_', 1)[0]}"
+                    for c, v in shares.items()
+                    if v is not None and v < inside_sigma.LOW_SHARE
+                ]
+        if low:
+            lines.append(
+                f"note: under {100.0 * inside_sigma.LOW_SHARE:g} % of the time inside "
+                f"{inside_sigma.K_SIGMA:g} sigma ({', '.join(low)}): the filter is more confident "
+                "than its errors (a model that does not match the log or the fixes?)"
+            )
         return lines
 
 

@@ -26,6 +26,10 @@ SIGMA_OF = {
 }
 """The errors of errors.csv (scoring.nav_errors.ERROR_COLUMNS) and their sigma columns of
 filter.csv, same units."""
+LOW_SHARE = 0.9
+"""A share inside K_SIGMA sigma below this says the filter is more confident than its errors
+(for Gaussian errors and a consistent filter the share is 0.9973; 0.9 leaves room for the
+correlation of a short run's errors in time)."""
 OUTAGE_FACTOR = 2.0
 """A gap between fixes longer than this many fix intervals (their median) is an outage."""
 

@@ -214,7 +214,7 @@ def _part(run, errors, sigma):
     )
     a = aiding.resolve(_input(run), "gnss")
     shares = inside_sigma.inside_shares(errors, sigma)
-    return aided_result.AidedPart(filtered, a, ((10.0, 20.0),), shares)
+    return aided_result.AidedPart(filtered, a, {}, ((10.0, 20.0),), shares)
 
 
 def test_updates_counted_by_kind_and_the_rejected_fixes(aided_run):

@@ -27,11 +27,13 @@ def filter_decimals(columns):
 @dataclass(frozen=True)
 class AidedPart:
     """An aided navigation's filter output (nav.aided.AidedNavigation), the Aiding it ran with
-    (inputs.aiding.Aiding), the outages of its fixes (start_s, end_s) and, with truth, the
-    share of time each error lies inside 3 sigma, filtered and smoothed (None without)."""
+    (inputs.aiding.Aiding), the filter's settings (nav.aided.FilterSettings.settings), the
+    outages of its fixes (start_s, end_s) and, with truth, the share of time each error lies
+    inside 3 sigma, filtered and smoothed (None without)."""
 
     filtered: object
     aiding: object
+    filter_settings: dict
     outages: tuple
     shares: dict | None = None
     smoothed_shares: dict | None = None
@@ -72,15 +74,15 @@ class AidedPart:
         rows = (updates["kind"].astype(str) == "gnss") & updates["gated"].astype(bool)
         return updates.loc[rows, "t_s"].to_numpy(dtype=float)
 
-    def record(self, filter_settings):
+    def record(self):
         """What the filter ran with (result.json's ``aided``): the Aiding's record and the
-        filter's settings (nav.aided.FilterSettings.settings)."""
-        return {**self.aiding.record(), "filter": filter_settings}
+        filter's settings."""
+        return {**self.aiding.record(), "filter": self.filter_settings}
 
-    def summary(self, filter_settings):
+    def summary(self):
         """summary.json's ``aided`` record: ``record``, the updates and the outages."""
         document = {
-            **self.record(filter_settings),
+            **self.record(),
             "updates": self.counts(),
             "outages_s": [list(o) for o in self.outages],
         }
@@ -147,9 +149,9 @@ def share_line(label, shares):
 
 
 def run_filter(inp, log, truth, config, aiding, smooth):
-    """nav.aided.navigate_aided of the input's log with what the input fixes (start point,
-    alignment time, rate, increments, truth, the altimeter of a baro mode) and the Aiding's
-    fixes, noise and IMU model."""
+    """(nav.aided.AidedNavigation, nav.aided.FilterSettings) of the input's log with what the
+    input fixes (start point, alignment time, rate, increments, truth, the altimeter of a baro
+    mode) and the Aiding's fixes, noise and IMU model."""
     from ins_sim.nav.aided import FilterSettings, navigate_aided
 
     if config.align_s is None:
@@ -172,15 +174,16 @@ def run_filter(inp, log, truth, config, aiding, smooth):
     )
 
 
-def aided_part(filtered, aiding, truth, scored):
-    """The AidedPart of a filter's output; with truth (``scored``, nav_errors.Scored of the
-    filtered navigation) the shares inside 3 sigma, and the smoothed trajectory's errors."""
+def aided_part(filtered, aiding, settings, truth, scored):
+    """The AidedPart of a filter's output run with ``settings`` (nav.aided.FilterSettings);
+    with truth (``scored``, nav_errors.Scored of the filtered navigation) the shares inside 3
+    sigma of the filtered and the smoothed trajectory."""
     outages = tuple(inside_sigma.outages(aiding.fixes["t_s"].to_numpy()))
     if scored is None:
-        return AidedPart(filtered, aiding, outages)
+        return AidedPart(filtered, aiding, settings.settings(), outages)
     shares = inside_sigma.inside_shares(scored.errors, filtered.sigma)
     smoothed_shares = None
     if filtered.smoothed is not None and filtered.smoothed_sigma is not None:
         smoothed_errors = nav_errors.errors(truth, filtered.smoothed.frame)
         smoothed_shares = inside_sigma.inside_shares(smoothed_errors, filtered.smoothed_sigma)
-    return AidedPart(filtered, aiding, outages, shares, smoothed_shares)
+    return AidedPart(filtered, aiding, settings.settings(), outages, shares, smoothed_shares)

@@ -40,7 +40,6 @@ class NavigationResult:
     scored: nav_errors.Scored | None
     written: tuple = ()
     aided: aided_result.AidedPart | None = None
-    filter_settings: dict | None = None
 
     @property
     def frame(self):
@@ -148,18 +147,18 @@ def navigate(
         else aiding_input.resolve(inp, gnss, gnss_sigma_m, gnss_vel_sigma_mps, imu_model)
     )
     log, truth = run_input.read(inp)
-    filtered = filter_settings = None
     if aiding is None:
         navigation = run_input.navigate_run(inp, log, truth, config)
     else:
-        filtered, settings_used = aided_result.run_filter(inp, log, truth, config, aiding, smooth)
+        filtered, used = aided_result.run_filter(inp, log, truth, config, aiding, smooth)
         navigation = filtered.navigation
-        filter_settings = settings_used.settings()
     del log
     scored = score_input(inp, navigation, truth)
-    aided = None if filtered is None else aided_result.aided_part(filtered, aiding, truth, scored)
+    aided = (
+        None if aiding is None else aided_result.aided_part(filtered, aiding, used, truth, scored)
+    )
     del truth  # the scored rows keep what the report draws; the rest is freed before writing
-    result = NavigationResult(inp, navigation, scored, aided=aided, filter_settings=filter_settings)
+    result = NavigationResult(inp, navigation, scored, aided=aided)
     if write:
         result = replace(result, written=tuple(write_results(result, name=name, report=report)))
     return result
@@ -229,7 +228,7 @@ def result_files(result, name=None, report=True):
         **scored.summary,
     }
     if aided is not None:
-        document["aided"] = aided.summary(result.filter_settings)
+        document["aided"] = aided.summary()
     files[paths["errors"]] = tables.csv_chunks(scored.errors, nav_errors.ERROR_DECIMALS)
     files[paths["summary"]] = tables.json_bytes(document)
     if report:
@@ -287,7 +286,7 @@ def write_results(result, name=None, report=True):
     stale = [p for p in paths.values() if p not in files and p != paths["manifest"] and p.exists()]
     identity = {"name": name, "imu": inp.imu_path.name, "flight_id": inp.flight_id}
     if result.aided is not None:
-        identity["aided"] = result.aided.record(result.filter_settings)
+        identity["aided"] = result.aided.record()
 
     def manifest(listed):
         return runs.manifest_bytes(listed, identity)

@@ -115,6 +115,7 @@ def _written(run):
         (["--gnss", "gnss", "--imu-model", "{model}"], "model.yaml: unknown key 'gyro_arw'"),
         (["--gnss", "gnss", "--imu-model", "{broken}"], "broken.yaml:2: not readable YAML"),
         (["--gnss", "gnss", "--gnss-sigma-m", "1"], "--gnss-sigma-m: expected 2 sigmas"),
+        (["--gnss", "gnss", "--baro-noise-m", "-1"], "--baro-noise-m"),
         (["--gnss", "gnss", "--gnss-sigma-m", "1,x"], "--gnss-sigma-m: expected numbers"),
         (["--gnss", "gnss", "--gnss-sigma-m", "0,2"], "--gnss-sigma-m: a sigma must be positive"),
         (
@@ -124,7 +125,6 @@ def _written(run):
         (["--gnss", "gnss", "--method", "manual"], "--method: aided navigation (--gnss) runs on"),
         (["--gnss", "gnss", "--name", "a-smoothed"], "--name: result name 'a-smoothed' may not"),
         (["--gnss", "absent.csv"], "absent.csv: no such GNSS file"),
-        (["--gnss", "gnss", "--vertical", "baro2"], "--vertical: the aided navigator takes the"),
         (["--smooth"], "--smooth: is a setting of aided navigation: give --gnss too"),
         (["--imu-model", "tactical"], "--imu-model: is a setting of aided navigation"),
     ],

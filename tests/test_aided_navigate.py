@@ -148,3 +148,16 @@ def test_the_python_call_gives_what_the_files_hold(aided_dir, run_cli):
     errors = result.errors.reset_index()
     for column, share in result.aided.shares.items():
         assert share == share_by_hand(errors, sigma, column)
+
+
+def test_a_baro_mode_adds_the_altimeter_updates_and_its_bias(aided_dir, run_cli):
+    _navigate(
+        run_cli, aided_dir, "baro", "--no-report", "--vertical", "baro2", "--baro-noise-m", "1"
+    )
+    updates = pd.read_csv(aided_dir / "updates-baro.csv")
+    altimeter = updates.loc[updates["kind"] == "altimeter", "t_s"]
+    grid = pd.read_csv(aided_dir / "filter-baro.csv")
+    assert {"altimeter_bias_m", "sigma_altimeter_bias_m"} <= set(grid.columns)
+    # at the grid's points over the 60 s navigated (docs/filter.md), none in the alignment
+    assert 55 <= len(altimeter) <= 62 and altimeter.min() >= 180.0
+    assert set(altimeter.round(4)) <= set(grid["t_s"].round(4))

@@ -28,6 +28,8 @@ from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.sensors.presets import PRESETS
 
 NOISE = GnssNoise(2.1, 3.6, 0.05)
+pytestmark = pytest.mark.xdist_group("filter")
+"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
 NO_FIXES = pd.DataFrame({c: np.zeros(0) for c in ("t_s", "lat_deg", "lon_deg", "alt_m")})
 
 
@@ -104,7 +106,7 @@ def test_the_gate_rejects_the_injected_outliers():
 def test_discretisation_through_a_60_s_outage():
     """Sixty 1 s steps of Phi = E + F h + F^2 h^2/2, Qd to the same order, against Van
     Loan's exact exp([[-F, Qc], [0, F^T]] T) over T = 60 s, for the error model of a cruise
-    at 60 m/s with a 0.5 g turn's specific force: the position sigma within 1e-3."""
+    at 60 m/s with a 0.5 g turn's specific force: every navigation sigma within 1e-5."""
     nx = 21
     F = np.empty((nx, nx))
     Qc = np.empty((nx, nx))
@@ -154,7 +156,7 @@ def test_discretisation_through_a_60_s_outage():
     sigma = np.sqrt(np.diag(P)[:9])
     sigma_exact = np.sqrt(np.diag(P_exact)[:9])
     assert sigma_exact[0] > 10 * 0.3  # the outage has grown the position error
-    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-3
+    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-5  # 2.8e-6 measured
 
 
 def test_settings_are_recorded_and_checked():
@@ -176,5 +178,5 @@ def test_bad_inputs_are_one_line_errors():
     with pytest.raises(InputError, match="increasing time"):
         navigate_aided(log, START, CONFIG, backwards, settings, truth=truth)
     baro = NavigatorConfig(method="precise", init="truth", align_s=1.0, vertical="baro2")
-    with pytest.raises(InputError, match="vertical"):
-        navigate_aided(log, START, baro, fixes, settings, truth=truth, altimeter_m=truth["alt_m"])
+    with pytest.raises(InputError, match="altimeter heights at all"):
+        navigate_aided(log, START, baro, fixes, settings, truth=truth)

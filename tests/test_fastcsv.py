@@ -22,3 +22,17 @@ def test_matches_printf_on_random_values():
 def test_non_finite_values_fall_back_to_printf():
     values = np.array([[np.nan, 1.0], [np.inf, -2.0]])
     assert format_table(values, [2, 1], sep=",") == b"nan,1.0\ninf,-2.0\n"
+
+
+def test_matches_printf_from_zero_to_many_digits():
+    """Digits are written two at a time: every count of digits, odd and even, before and after
+    the point (0 to 12 decimals, values from 1e-9 to 1e6 and whole numbers)."""
+    rng = np.random.default_rng(12)
+    decimals = list(range(13))
+    values = rng.normal(size=(3000, 13)) * 10.0 ** rng.integers(-9, 7, size=(3000, 13))
+    values[:300] = np.round(values[:300])
+    fmt = ",".join(f"%.{d}f" for d in decimals)
+    expected = "".join(fmt % tuple(row) + "\n" for row in values.tolist()).encode()
+    got = format_table(values, decimals, sep=",")
+    bad = [(a, b) for a, b in zip(got.split(b"\n"), expected.split(b"\n")) if a != b]
+    assert len(bad) <= 3

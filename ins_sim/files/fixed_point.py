@@ -15,27 +15,47 @@ from numba import njit
 _INT_LIMIT = 9.0e18
 
 
+_PAIRS = np.array([ord(str(k // 10)) * 256 + ord(str(k % 10)) for k in range(100)], np.int64)
+"""The two ASCII digits of 0..99 (tens * 256 + units), so that digits are written in pairs."""
+
+
 @njit(cache=True)
 def _format(values, decimals, signed, sep, buf):
     n, m = values.shape
     pos = 0
     digits = np.empty(24, dtype=np.uint8)
+    scales = np.empty(m)
+    for j in range(m):
+        scales[j] = 10.0 ** decimals[j]
     for i in range(n):
         for j in range(m):
             d = decimals[j]
             x = values[i, j]
             negative = math.copysign(1.0, x) < 0.0
             whole = math.floor(abs(x))
-            scale = 10.0**d
+            scale = scales[j]
             frac = np.rint((abs(x) - whole) * scale)
             if frac >= scale:
                 whole += 1.0
                 frac -= scale
             q = np.int64(whole) * np.int64(scale) + np.int64(frac)
             nd = 0
-            while q > 0 or nd <= d:
-                digits[nd] = 48 + q % 10
-                q //= 10
+            while q >= 100:
+                pair = _PAIRS[q % 100]
+                q //= 100
+                digits[nd] = pair & 255
+                digits[nd + 1] = pair >> 8
+                nd += 2
+            if q >= 10:
+                pair = _PAIRS[q]
+                digits[nd] = pair & 255
+                digits[nd + 1] = pair >> 8
+                nd += 2
+            else:
+                digits[nd] = 48 + q
+                nd += 1
+            while nd <= d:
+                digits[nd] = 48
                 nd += 1
             if negative:
                 buf[pos] = 45

@@ -67,15 +67,22 @@ def implied_force_enu_mps2(truth):
 
 
 CHUNK_ROWS = 1 << 16
-"""Samples compared at a time: the check of a long log needs little memory."""
+"""Samples turned into forces at a time: the attitude matrices of a long log are never all
+held at once."""
 
 
-def _forces(truth, log, rows):
-    """(measured, implied) specific forces (m, 3) of the samples ``rows`` (a slice), in
-    geographic axes: the log's turned by the truth's attitude, and the truth's own."""
-    part = truth.iloc[rows.start : rows.stop + 1]
-    L = frame_matrices(part.iloc[:-1])
-    return np.einsum("nij,ni->nj", L, log.f_mps2[rows]), implied_force_enu_mps2(part)
+def _forces(truth, log, n):
+    """(measured, implied) specific forces (n, 3) of the log's first n samples, in geographic
+    axes: the log's turned by the truth's attitude, and the truth's own. Each sample's forces
+    are computed once, CHUNK_ROWS samples at a time."""
+    measured, implied = np.empty((n, 3)), np.empty((n, 3))
+    for start in range(0, n, CHUNK_ROWS):
+        rows = slice(start, min(start + CHUNK_ROWS, n))
+        part = truth.iloc[rows.start : rows.stop + 1]
+        L = frame_matrices(part.iloc[:-1])
+        np.einsum("nij,ni->nj", L, log.f_mps2[rows], out=measured[rows])
+        implied[rows] = implied_force_enu_mps2(part)
+    return measured, implied
 
 
 def shift_samples(truth, log):
@@ -86,19 +93,19 @@ def shift_samples(truth, log):
     if n < 4 * MAX_LAG:
         return 0
     lags = np.arange(-MAX_LAG, MAX_LAG + 1)
+    measured, implied = _forces(truth, log, n)
     sums = [np.zeros(3), np.zeros(3)]
     for start in range(0, n, CHUNK_ROWS):
-        for k, f in enumerate(_forces(truth, log, slice(start, min(start + CHUNK_ROWS, n)))):
-            sums[k] += f.sum(axis=0)
-    means = [x / n for x in sums]
+        for k, f in enumerate((measured, implied)):
+            sums[k] += f[start : start + CHUNK_ROWS].sum(axis=0)
+    measured -= sums[0] / n
+    implied -= sums[1] / n
     misfit = np.zeros(len(lags))
     count = 0
     for start in range(MAX_LAG, n - MAX_LAG, CHUNK_ROWS):
         stop = min(start + CHUNK_ROWS, n - MAX_LAG)
-        measured = _forces(truth, log, slice(start, stop))[0] - means[0]
-        implied = _forces(truth, log, slice(start - MAX_LAG, stop + MAX_LAG))[1] - means[1]
         for j, k in enumerate(lags):
-            misfit[j] += np.sum((measured - implied[MAX_LAG + k : MAX_LAG + k + stop - start]) ** 2)
+            misfit[j] += np.sum((measured[start:stop] - implied[start + k : stop + k]) ** 2)
         count += stop - start
     misfit /= max(count, 1)
     best = int(np.argmin(misfit))

@@ -14,8 +14,10 @@ from ins_sim.nav.earth import (
     gravity_enu_mps2,
     gravity_jsbsim_enu_mps2,
     gravity_manual_mps2,
+    gravity_rows_enu_mps2,
     gravity_somigliana_mps2,
     radii_m,
+    radii_of_m,
 )
 
 A = 6378137.0
@@ -138,3 +140,19 @@ def test_transport_rate_by_hand():
     r_e = A / math.sqrt(1 - E2 * 0.75)
     assert omega[1, 1] == pytest.approx(50.0 / r_e, rel=1e-14)
     assert omega[1, 2] == pytest.approx(50.0 * math.sqrt(3) / r_e, rel=1e-13)
+
+
+def test_row_loops_give_the_scalar_functions_numbers_bit_for_bit():
+    """radii_of_m and gravity_rows_enu_mps2 (compiled loops, for Python callers with arrays)
+    against the scalar functions called point by point, and radii_m's array signature."""
+    rng = np.random.default_rng(5)
+    lat = rng.uniform(-1.5, 1.5, 200)
+    alt = rng.uniform(-400.0, 12000.0, 200)
+    r_e, r_n = radii_of_m(lat)
+    assert np.array_equal(r_e, [radii_m(x)[0] for x in lat])
+    assert np.array_equal(r_n, [radii_m(x)[1] for x in lat])
+    assert np.array_equal(r_n, radii_m(lat)[1])
+    assert radii_of_m(lat[3]) == radii_m(lat[3])
+    for model in (0, 1, 2):
+        rows = gravity_rows_enu_mps2(model, lat, alt)
+        assert np.array_equal(rows, [gravity_enu_mps2(model, x, h) for x, h in zip(lat, alt)])

@@ -82,6 +82,15 @@ def matmul_into(a, b, out):
             out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
 
 
+@njit(cache=True)
+def copy_into(a, out):
+    """Write the (3, 3) array ``a`` into ``out``: element by element, which numba compiles in a
+    fraction of the time of a slice assignment ``out[:, :] = a``."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = a[i, j]
+
+
 def rotation_exp(omega_radps, dt_s):
     """exp(hat(omega) dt) as a new (3, 3) array (eq. 3.12)."""
     out = np.empty((3, 3))

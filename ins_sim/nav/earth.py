@@ -114,6 +114,41 @@ def gravity_enu_mps2(model, lat_rad, alt_m):
     return gravity_jsbsim_enu_mps2(lat_rad, alt_m)
 
 
+@njit(cache=True)
+def _radii_rows(lat_rad, out):
+    for i in range(lat_rad.shape[0]):
+        out[0, i], out[1, i] = radii_m(lat_rad[i])
+
+
+@njit(cache=True)
+def _gravity_rows(model, lat_rad, alt_m, out):
+    for i in range(lat_rad.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = gravity_enu_mps2(model, lat_rad[i], alt_m[i])
+
+
+def radii_of_m(lat_rad):
+    """radii_m (R_E, R_N) of a float or, element by element, of an array of latitudes (rad):
+    a compiled loop over the scalar function, which numba compiles in a fraction of the time
+    of radii_m's array signature, with the same numbers."""
+    lat = np.asarray(lat_rad, dtype=np.float64)
+    if lat.ndim == 0:
+        return radii_m(float(lat))
+    out = np.empty((2,) + lat.shape)
+    _radii_rows(np.ascontiguousarray(lat).reshape(-1), out.reshape(2, -1))
+    return out[0], out[1]
+
+
+def gravity_rows_enu_mps2(model, lat_rad, alt_m):
+    """gravity_enu_mps2 of the model ``model`` at each of n points (latitudes in rad, heights
+    in m, (n,) arrays): an (n, 3) array East, North, Up in m/s^2, by a compiled loop over
+    the scalar function (see radii_of_m)."""
+    lat = np.ascontiguousarray(lat_rad, dtype=np.float64)
+    alt = np.ascontiguousarray(np.broadcast_to(alt_m, lat.shape), dtype=np.float64)
+    out = np.empty((len(lat), 3))
+    _gravity_rows(int(model), lat, alt, out)
+    return out
+
+
 def earth_rate_enu_radps(lat_rad, rate_radps=c.EARTH_RATE_RADPS):
     """Earth rate in geographic axes, u_x = (0, u cos phi, u sin phi), rad/s (section 3.2);
     ``rate_radps`` is u (the manual's by default, JSBSim's for its truth)."""
@@ -127,7 +162,7 @@ def transport_rate_enu_radps(lat_rad, alt_m, v_enu_mps):
     (-V2/(R_N + h), V1/(R_E + h), V1 tan(phi)/(R_E + h)) for the velocity v_enu_mps (n, 3).
     The navigator's kernel writes the same formula inline in its step."""
     v = np.asarray(v_enu_mps, dtype=float)
-    r_east, r_north = radii_m(lat_rad)
+    r_east, r_north = radii_of_m(lat_rad)
     return np.stack(
         [
             -v[:, 1] / (r_north + alt_m),
@@ -159,9 +194,9 @@ def position_errors_m(lat_true_deg, lon_true_deg, alt_true_m, lat_deg, lon_deg, 
     """
     lat_true = np.radians(lat_true_deg)
     d_lat = np.radians(np.asarray(lat_deg) - lat_true_deg)
-    r_east, r_north_true = radii_m(lat_true)
-    r_north_mid = radii_m(lat_true + 0.5 * d_lat)[1]
-    r_north_end = radii_m(lat_true + d_lat)[1]
+    r_east, r_north_true = radii_of_m(lat_true)
+    r_north_mid = radii_of_m(lat_true + 0.5 * d_lat)[1]
+    r_north_end = radii_of_m(lat_true + d_lat)[1]
     d_lon_deg = wrap_deg(np.asarray(lon_deg) - lon_true_deg)
     north = d_lat * ((r_north_true + 4.0 * r_north_mid + r_north_end) / 6.0 + alt_true_m)
     east = np.radians(d_lon_deg) * (r_east + alt_true_m) * np.cos(lat_true)

@@ -31,7 +31,7 @@ from ins_sim.exceptions import InputError, named
 from ins_sim.files import checks
 from ins_sim.files.tables import NAV_COLUMNS
 from ins_sim.nav.alignment import Alignment, align, check_stationary
-from ins_sim.nav.attitude import angles_of, matmul_into, rotation_exp_into
+from ins_sim.nav.attitude import angles_of, copy_into, matmul_into, rotation_exp_into
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.earth import gravity_enu_mps2, gravity_manual_mps2, radii_m
 from ins_sim.nav.precise import run_precise_kernel
@@ -62,8 +62,11 @@ def _manual_kernel(
 ):
     """Fill out[i] with the state at sample time i; sample i moves it from t_i to t_{i+1}.
     An empty altimeter_m is the free channel; else altimeter_m[i] is h_a at t_i."""
-    a_z = L0.copy()
-    a_x = np.eye(3)
+    a_z = np.empty((3, 3))
+    copy_into(L0, a_z)
+    a_x = np.zeros((3, 3))
+    for r in range(3):
+        a_x[r, r] = 1.0
     rot = np.empty((3, 3))
     tmp = np.empty((3, 3))
     L = np.empty((3, 3))
@@ -125,10 +128,10 @@ def _manual_kernel(
         v3 += dv3 * dt
         rotation_exp_into(omega_radps[i, 0], omega_radps[i, 1], omega_radps[i, 2], dt, rot)
         matmul_into(rot, a_z, tmp)
-        a_z[:, :] = tmp
+        copy_into(tmp, a_z)
         rotation_exp_into(transport_e, transport_n + u2, transport_u + u3, dt, rot)
         matmul_into(rot, a_x, tmp)
-        a_x[:, :] = tmp
+        copy_into(tmp, a_x)
 
 
 def run_kernel(

@@ -20,7 +20,7 @@ from ins_sim.exceptions import InputError
 from ins_sim.files.tables import time_keys
 from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.config import Gravity
-from ins_sim.nav.earth import earth_rate_enu_radps, gravity_enu_mps2, transport_rate_enu_radps
+from ins_sim.nav.earth import earth_rate_enu_radps, gravity_rows_enu_mps2, transport_rate_enu_radps
 
 START_TOLERANCE_DEG = 1e-8
 """run.json's start is the truth's first row, written with 10 decimals of a degree."""
@@ -61,7 +61,7 @@ def implied_force_enu_mps2(truth):
     alt = truth["alt_m"].to_numpy(dtype=np.float64)
     v = truth[["v_east_mps", "v_north_mps", "v_up_mps"]].to_numpy(dtype=np.float64)
     rate = transport_rate_enu_radps(lat, alt, v) + 2.0 * earth_rate_enu_radps(lat)
-    g = np.stack(gravity_enu_mps2(int(Gravity.JSBSIM), lat, alt), axis=-1)
+    g = gravity_rows_enu_mps2(Gravity.JSBSIM, lat, alt)
     dv = np.diff(v, axis=0) / np.diff(t)[:, None]
     return dv - g[:-1] - np.cross(v, rate)[:-1]
 

@@ -100,9 +100,10 @@ def format_table(values, decimals, signed=None, sep="\t"):
     sep_code = ord(sep)
     if values.size == 0:
         return b""
-    if not np.isfinite(values).all() or (np.abs(values) * 10.0**decimals >= _INT_LIMIT).any():
+    largest = np.abs(values).max(axis=0)  # per column; NaN or inf if the column holds one
+    if not np.isfinite(largest).all() or (largest * 10.0**decimals >= _INT_LIMIT).any():
         return _printf(values, decimals, signed, sep_code)
-    width = int(np.max(np.log10(np.abs(values).max(axis=0) + 1.0) + decimals)) + 5
+    width = int(np.max(np.log10(largest + 1.0) + decimals)) + 5
     buf = np.empty(values.shape[0] * values.shape[1] * width + 1, dtype=np.uint8)
     used = _format(values, decimals, signed, sep_code, buf)
     return buf[:used].tobytes()

@@ -186,30 +186,34 @@ def monte_carlo(
         "step_s": step_s,
         "ins_sim": __version__,
     }
-    model = covariance_model(
-        log,
-        at_samples,
-        inp.align_s,
-        inp.rate_hz,
-        errors,
-        grid,
-        vertical=config.vertical.label,
-        baro_bias_m=altimeter.bias_m,
-        baro_noise_m=altimeter.noise_m if config.aided else 0.0,
-        baro_time_s=altimeter.time_s,
-    )
+
+    def model_of():
+        """The covariance model, computed while the workers run the realizations."""
+        return covariance_model(
+            log,
+            at_samples,
+            inp.align_s,
+            inp.rate_hz,
+            errors,
+            grid,
+            vertical=config.vertical.label,
+            baro_bias_m=altimeter.bias_m,
+            baro_noise_m=altimeter.noise_m if config.aided else 0.0,
+            baro_time_s=altimeter.time_s,
+        )
+
     batches = engine.Batches(out_dir, fingerprint)
     batches.start(resume)
     series = np.empty((n_runs, len(grid), len(ERRORS)))
     drawn = np.empty((n_runs, len(DRAWN_COLUMNS)))
     if client is not None:
-        resumed, ideal = engine.run_realizations(
-            client, campaign, errors, seed, n_runs, batches, series, drawn, progress
+        resumed, ideal, model = engine.run_realizations(
+            client, campaign, errors, seed, n_runs, batches, series, drawn, progress, model_of
         )
     else:
         with engine.client_of(workers, scheduler, dashboard_port) as own:
-            resumed, ideal = engine.run_realizations(
-                own, campaign, errors, seed, n_runs, batches, series, drawn, progress
+            resumed, ideal, model = engine.run_realizations(
+                own, campaign, errors, seed, n_runs, batches, series, drawn, progress, model_of
             )
     t_grid = log.t_s[n_align + grid]
     stats = statistics.statistics(series, t_grid, t_grid - log.t_s[n_align], ideal, model)

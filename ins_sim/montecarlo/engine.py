@@ -184,11 +184,14 @@ class Batches:
         shutil.rmtree(self.folder, ignore_errors=True)
 
 
-def run_realizations(client, campaign, errors, seed, n_runs, batches, series, drawn, progress):
+def run_realizations(
+    client, campaign, errors, seed, n_runs, batches, series, drawn, progress, meanwhile=None
+):
     """Fill series (n_runs, G, E) and drawn (n_runs, D) with every realization: those of the
     batches already on disk, and the rest computed on the cluster, each batch written as it
-    completes. ``progress(done, total)`` after each realization. Returns (number taken from
-    disk, the reference errors of the ideal log)."""
+    completes. ``progress(done, total)`` after each realization. ``meanwhile()``, if given,
+    runs here once the tasks are submitted, while the workers compute. Returns (number taken
+    from disk, the reference errors of the ideal log, what ``meanwhile`` returned or None)."""
     from distributed import as_completed
 
     on_disk = batches.load(n_runs, series.shape[1:])
@@ -214,6 +217,7 @@ def run_realizations(client, campaign, errors, seed, n_runs, batches, series, dr
         missing.setdefault(batch_of(k), set()).add(k)
     done = done_before
     try:
+        aside = None if meanwhile is None else meanwhile()
         for future in as_completed(futures):
             k = futures[future]
             series[k], drawn[k] = future.result()
@@ -226,6 +230,6 @@ def run_realizations(client, campaign, errors, seed, n_runs, batches, series, dr
             done += 1
             if progress is not None:
                 progress(done, n_runs)
-        return done_before, ideal.result()
+        return done_before, ideal.result(), aside
     finally:
         client.cancel(list(futures) + [ideal])

@@ -125,6 +125,22 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+FIRST_RUN_NOTE = (
+    "this first run compiles the numerical kernels (numba) into its cache, once; later runs "
+    "load them and start at once"
+)
+
+
+def _say_first_run_compiles(said):
+    """Print FIRST_RUN_NOTE on stderr when the command loaded numba and its cache is empty."""
+    if "numba" not in sys.modules:
+        return
+    from ins_sim.files.fixed_point import cache_filled
+
+    if not cache_filled():
+        print(f"{said}: {FIRST_RUN_NOTE}", file=sys.stderr, flush=True)
+
+
 def main(argv=None):
     """Run one command; the exit status is an app.outcome.Status: OK, FLIGHT_FAILED (a flight
     that failed), BAD_INPUT (bad input or a file that cannot be written, one line naming it)
@@ -135,6 +151,8 @@ def main(argv=None):
     said = prog.split()[-1]
     args = build_parser(prog, _chosen(argv)).parse_args(argv)
     from ins_sim.files import atomic
+
+    _say_first_run_compiles(said)
 
     already = len(atomic.committed)
     previous = signal.getsignal(signal.SIGTERM)

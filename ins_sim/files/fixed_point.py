@@ -8,6 +8,7 @@ Tables with non-finite values or cells too large for 64-bit integers fall back t
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -107,3 +108,10 @@ def format_table(values, decimals, signed=None, sep="\t"):
     buf = np.empty(values.shape[0] * values.shape[1] * width + 1, dtype=np.uint8)
     used = _format(values, decimals, signed, sep_code, buf)
     return buf[:used].tobytes()
+
+
+def cache_filled():
+    """Whether numba's cache already holds the compiled formatter, the kernel nearly every
+    command runs: False on the first run of an installation or on a fresh NUMBA_CACHE_DIR,
+    which compiles the kernels it uses."""
+    return any(Path(_format._cache.cache_path).glob("fixed_point._format-*.nbi"))

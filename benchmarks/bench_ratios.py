@@ -11,9 +11,12 @@ REPEATS runs, every one a process of its own, as a user runs the commands):
 - Monte Carlo: 100 tactical realizations of the hour on 2 workers (``--no-report``) against
   the parse floor, target <= 12x.
 
-The hour is flown once (scenarios/cruise-1h.yaml, about 20 s) into runs/bench-cruise-1h and
-reused while its run.json is of the same scenario file; every result goes to a temporary
-folder. Run: .venv/bin/python benchmarks/bench_ratios.py [--only startup,navigate,...]
+Each line gives the wall ratio (the target) and the CPU ratio beside it (user and system time
+of the command and the processes it waited for), which a machine shared with other work
+inflates less. The hour is flown once (scenarios/cruise-1h.yaml, about 40 s of CPU) into
+runs/bench-cruise-1h and reused while the scenario file is the same (its digest in
+bench-scenario.sha256); every result goes to a temporary folder.
+Run: .venv/bin/python benchmarks/bench_ratios.py [--only startup,navigate,...]
 """
 
 import argparse

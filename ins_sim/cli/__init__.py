@@ -132,8 +132,9 @@ FIRST_RUN_NOTE = (
 
 
 def _say_first_run_compiles(said):
-    """Print FIRST_RUN_NOTE on stderr when the command loaded numba and its cache is empty."""
-    if "numba" not in sys.modules:
+    """Print FIRST_RUN_NOTE on stderr when it is a terminal, the command loaded numba and
+    numba's cache is empty (a script or a test reading stderr sees nothing of it)."""
+    if "numba" not in sys.modules or not sys.stderr.isatty():
         return
     from ins_sim.files.fixed_point import cache_filled
 

@@ -8,6 +8,7 @@ Tables with non-finite values or cells too large for 64-bit integers fall back t
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -15,27 +16,47 @@ from numba import njit
 _INT_LIMIT = 9.0e18
 
 
+_PAIRS = np.array([ord(str(k // 10)) * 256 + ord(str(k % 10)) for k in range(100)], np.int64)
+"""The two ASCII digits of 0..99 (tens * 256 + units), so that digits are written in pairs."""
+
+
 @njit(cache=True)
 def _format(values, decimals, signed, sep, buf):
     n, m = values.shape
     pos = 0
     digits = np.empty(24, dtype=np.uint8)
+    scales = np.empty(m)
+    for j in range(m):
+        scales[j] = 10.0 ** decimals[j]
     for i in range(n):
         for j in range(m):
             d = decimals[j]
             x = values[i, j]
             negative = math.copysign(1.0, x) < 0.0
             whole = math.floor(abs(x))
-            scale = 10.0**d
+            scale = scales[j]
             frac = np.rint((abs(x) - whole) * scale)
             if frac >= scale:
                 whole += 1.0
                 frac -= scale
             q = np.int64(whole) * np.int64(scale) + np.int64(frac)
             nd = 0
-            while q > 0 or nd <= d:
-                digits[nd] = 48 + q % 10
-                q //= 10
+            while q >= 100:
+                pair = _PAIRS[q % 100]
+                q //= 100
+                digits[nd] = pair & 255
+                digits[nd + 1] = pair >> 8
+                nd += 2
+            if q >= 10:
+                pair = _PAIRS[q]
+                digits[nd] = pair & 255
+                digits[nd + 1] = pair >> 8
+                nd += 2
+            else:
+                digits[nd] = 48 + q
+                nd += 1
+            while nd <= d:
+                digits[nd] = 48
                 nd += 1
             if negative:
                 buf[pos] = 45
@@ -80,9 +101,17 @@ def format_table(values, decimals, signed=None, sep="\t"):
     sep_code = ord(sep)
     if values.size == 0:
         return b""
-    if not np.isfinite(values).all() or (np.abs(values) * 10.0**decimals >= _INT_LIMIT).any():
+    largest = np.abs(values).max(axis=0)  # per column; NaN or inf if the column holds one
+    if not np.isfinite(largest).all() or (largest * 10.0**decimals >= _INT_LIMIT).any():
         return _printf(values, decimals, signed, sep_code)
-    width = int(np.max(np.log10(np.abs(values).max(axis=0) + 1.0) + decimals)) + 5
+    width = int(np.max(np.log10(largest + 1.0) + decimals)) + 5
     buf = np.empty(values.shape[0] * values.shape[1] * width + 1, dtype=np.uint8)
     used = _format(values, decimals, signed, sep_code, buf)
     return buf[:used].tobytes()
+
+
+def cache_filled():
+    """Whether numba's cache already holds the compiled formatter, the kernel nearly every
+    command runs: False on the first run of an installation or on a fresh NUMBA_CACHE_DIR,
+    which compiles the kernels it uses."""
+    return any(Path(_format._cache.cache_path).glob("fixed_point._format-*.nbi"))

@@ -13,6 +13,8 @@ min_speed_mps: 65            # below this in the air the flight has left the env
 cruise_speed_mps: 120        # speed the pilot holds after the climb (about 230 kt)
 cruise_throttle_min: 0.4     # the manual's thrust after the climb: 40-60 %
 cruise_throttle_max: 0.6
+level_throttle: 0.53         # neither climbs nor sinks at this thrust, at its climb speed near the ground
+climb_mps_per_throttle: 50  # vertical speed per unit of throttle above it (docs/jsbsim.md)
 stall_alpha_deg: 14          # angle of attack taken as a stall
 pitch_limit_deg: 15          # the manual's pitch limit; beyond it the run fails
 bank_limit_deg: 30           # twice the manual's steepest bank

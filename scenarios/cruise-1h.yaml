@@ -26,7 +26,7 @@ phases:
     kind: climb
     alt_m: 2190
     throttle: 0.6
-    climb_mps: 8
+    climb_mps: 3               # what the 737 sustains at 60 % thrust (aircraft/737.yaml)
     pitch_max_deg: 7.0
     max_s: 1000
   - name: leg 1

@@ -87,6 +87,11 @@ def test_wrong_type_names_the_unit_expected(tmp_path):
             "key imu.rate_hz: 200 Hz is outside [100, 100] Hz",
         ),
         (
+            lambda d: d["phases"][1].update(throttle=0.45),
+            "key phases[1].throttle: 0.45: the 737 climbs at -4.0 m/s at this thrust "
+            "(737.yaml: level_throttle 0.53); expected at least 0.55 for a climb of 1 m/s",
+        ),
+        (
             lambda d: d["phases"][0].update(kind="loop"),
             "key phases[0].kind: 'loop' is not one of takeoff, climb",
         ),
@@ -94,6 +99,18 @@ def test_wrong_type_names_the_unit_expected(tmp_path):
 )
 def test_impossible_targets_and_settings(tmp_path, change, expected):
     assert expected in _message(_variant(tmp_path, change))
+
+
+def test_a_climb_asked_faster_than_its_thrust_gives_is_said_when_read(tmp_path):
+    """The 737 at 60 % thrust: 50 m/s per unit of throttle above 0.53 (aircraft/737.yaml),
+    3.5 m/s; 8 m/s would take 0.53 + 8 / 50 = 0.69."""
+    scenario = load_scenario(_variant(tmp_path, lambda d: d["phases"][1].update(climb_mps=8)))
+    assert scenario.notes == (
+        "phase 'climb to 1000 m': at throttle 0.6 the 737 climbs at about 3.5 m/s near the "
+        "ground, not the climb_mps 8 m/s asked; the pilot keeps its speed and climbs at what "
+        "the thrust gives (throttle 0.69 would give 8 m/s)",
+    )
+    assert load_scenario(SCENARIOS / "takeoff.yaml").notes == ()
 
 
 def test_unknown_aircraft(tmp_path):

@@ -25,7 +25,7 @@ def test_turns_take_the_time_of_a_coordinated_turn():
             math.radians(angle_deg) / rate + timeline.ROLL_IN_S, rel=1e-12
         )
     assert estimates["leg 1"] == 900.0
-    assert estimates["climb to 2000 m"] == pytest.approx((2190.0 - 190.0 - 100.0) / 8.0)
+    assert estimates["climb to 2000 m"] == pytest.approx((2190.0 - 190.0 - 100.0) / 3.0)
 
 
 @pytest.mark.xdist_group("takeoff")

@@ -14,6 +14,7 @@ from ins_sim.constants import JSBSIM_EARTH_RATE_RADPS
 from ins_sim.files import imu_log, tables
 from ins_sim.flight.jsbsim_fdm import columns
 from ins_sim.flight.phases import Climb, Heading, Level, Takeoff, Turn
+from ins_sim.flight.pilot import FLAPS_RETRACT_S
 from ins_sim.flight.scenario import (
     ALT_TOLERANCE_M,
     BANK_RANGE_DEG,
@@ -155,6 +156,54 @@ def test_pitch_within_the_manuals_limits(name):
     takeoff = airborne[airborne["phase"] == result.scenario.phases[0].name]
     assert takeoff["theta_deg"].max() <= high + PITCH_MARGIN_DEG
     assert truth["theta_deg"].abs().max() < PITCH_NEVER_DEG
+
+
+CLIMB_SETTLE_S = 10.0
+"""First seconds of a climb, while the pitch loop takes over from the take-off's."""
+CLIMB_RATE_REL = 0.35
+"""The median vertical speed of a climb against its target: min(climb_mps, the rate the
+aircraft file's level_throttle and climb_mps_per_throttle give at the phase's thrust)."""
+NEAR_GROUND_M = 1000.0
+"""Height above the runway up to which the aircraft file's climb rate holds (its thrust falls
+with the air's density higher up)."""
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_no_climb_loses_height_and_each_climbs_near_its_rate(name):
+    """After CLIMB_SETTLE_S every climb phase climbs (JSBSim's vertical speed positive, the
+    height never below the highest reached), and below the height where the pilot eases off
+    (climb_mps over vertical_speed_per_m under alt_m), below NEAR_GROUND_M above the runway,
+    with the take-off flaps retracted (FLAPS_RETRACT_S after flaps_up_agl_m), its median
+    vertical speed is the phase's target, the lesser of climb_mps and what its thrust
+    sustains, to CLIMB_RATE_REL."""
+    result, truth, _, _ = _run(name)
+    aircraft = result.scenario.aircraft
+    climbs = [p for p in result.scenario.phases if isinstance(p, Climb)]
+    assert climbs
+    for phase in climbs:
+        rows = _phase_rows(truth, phase.name)
+        rows = rows[rows["t_s"] - rows["t_s"].iloc[0] > CLIMB_SETTLE_S]
+        alt = rows["alt_m"].to_numpy()
+        assert rows["v_up_mps"].min() > 0.0, phase.name
+        assert np.all(alt >= np.maximum.accumulate(alt)), phase.name
+        agl = rows["h_agl_m"].to_numpy()
+        flaps_up = agl > aircraft.flaps_up_agl_m
+        t_s = rows["t_s"].to_numpy()
+        clean = (
+            t_s >= t_s[flaps_up][0] + FLAPS_RETRACT_S
+            if flaps_up.any() and aircraft.takeoff_flaps > 0.0
+            else np.ones(len(rows), bool)
+        )
+        below = (
+            clean
+            & (alt < phase.alt_m - phase.climb_mps / aircraft.gains.vertical_speed_per_m)
+            & (agl < NEAR_GROUND_M)
+        )
+        assert below.sum() > 1000, phase.name  # 10 s or more of the steady climb
+        target = min(phase.climb_mps, aircraft.climb_rate_mps(phase.throttle))
+        assert np.median(rows["v_up_mps"][below]) == pytest.approx(target, rel=CLIMB_RATE_REL), (
+            phase.name
+        )
 
 
 def _turned_deg(rows):

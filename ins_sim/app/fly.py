@@ -152,6 +152,9 @@ def run(
             "fly", f"give a scenario: a packaged name (see {named('list')}) or a .yaml file"
         )
     parsed, duration_s, speed = _request(scenario, seed, duration_s, pilot, fgfs, speed)
+    if pilot == "scripted":
+        for note in parsed.notes:
+            say(note)
     target = Path(out) if out is not None else runs.RUNS_DIR / parsed.name
     runs.check_run_target(target)
     show, close = (None, lambda end_s=None: None)

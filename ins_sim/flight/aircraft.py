@@ -50,6 +50,8 @@ class Aircraft:
     cruise_speed_mps: float
     cruise_throttle_min: float
     cruise_throttle_max: float
+    level_throttle: float
+    climb_mps_per_throttle: float
     stall_alpha_rad: float
     pitch_limit_rad: float
     bank_limit_rad: float
@@ -59,6 +61,16 @@ class Aircraft:
     path: Path
     flightgear_aircraft: str = "ufo"
     """The aircraft FlightGear shows for this one (``fgfs --aircraft=``; docs/flightgear.md)."""
+
+    def climb_rate_mps(self, throttle):
+        """Vertical speed (m/s) the aircraft sustains at ``throttle`` (fraction of full
+        thrust) at its climb speed near the ground, negative where it sinks. The rate of climb
+        is the excess power over the weight, R/C = V (T - D) / W (Anderson, Introduction to
+        Flight, section 6.8); at a given speed the drag is fixed and the thrust proportional
+        to the throttle, so R/C is linear in the throttle: zero at ``level_throttle``,
+        rising by ``climb_mps_per_throttle`` per unit of throttle (both measured on this
+        project's flights, docs/jsbsim.md)."""
+        return self.climb_mps_per_throttle * (throttle - self.level_throttle)
 
 
 def load_aircraft(name_or_path, relative_to=None):
@@ -87,6 +99,10 @@ def load_aircraft(name_or_path, relative_to=None):
         cruise_speed_mps=s.number("cruise_speed_mps", "m/s", low=0.0),
         cruise_throttle_min=s.number("cruise_throttle_min", "fraction", low=0.0, high=1.0),
         cruise_throttle_max=s.number("cruise_throttle_max", "fraction", low=0.0, high=1.0),
+        level_throttle=s.number("level_throttle", "fraction", low=0.0, high=1.0),
+        climb_mps_per_throttle=s.number(
+            "climb_mps_per_throttle", "m/s per unit of throttle", low=0.0
+        ),
         stall_alpha_rad=math.radians(s.number("stall_alpha_deg", "deg", low=1.0, high=40.0)),
         pitch_limit_rad=math.radians(s.number("pitch_limit_deg", "deg", low=1.0, high=60.0)),
         bank_limit_rad=math.radians(s.number("bank_limit_deg", "deg", low=1.0, high=80.0)),

@@ -23,6 +23,7 @@ from ins_sim.nav.attitude import wrap_rad
 
 THETA, GAMMA, PITCH_RATE = FIELD["theta_rad"], FIELD["gamma_rad"], FIELD["rate_z1_radps"]
 ALT, VC, AGL = FIELD["alt_m"], FIELD["vc_mps"], FIELD["h_agl_m"]
+V_ENU = (FIELD["v_east_mps"], FIELD["v_north_mps"], FIELD["v_up_mps"])
 
 PHASE_NAME = re.compile(r"[^,\"\r\n]+")
 BANK_RANGE_DEG = (5.0, 15.0)
@@ -30,6 +31,16 @@ BANK_RANGE_DEG = (5.0, 15.0)
 CLIMB_PITCH_RANGE_DEG = (2.0, 8.0)
 """The manual's climb: pitch held within 2-8 deg."""
 DEFAULT_CLIMB_MPS = 8.0
+MIN_CLIMB_MPS = 1.0
+"""The least vertical speed a climb commands below its height: a climb never descends."""
+SPEED_TAU_S = 20.0
+"""A climb brings its airspeed back to the one it began at with this time constant (s)."""
+ENERGY_FILTER_S = 2.0
+"""Time constant of the low-pass on the measured rate of specific energy (s)."""
+CLIMB_EASE_MPS2 = 1.0
+"""The vertical speed a climb commands moves toward its target by at most this many m/s
+each second: the nose comes down from the take-off's climb without the pitch loop
+overshooting below the manual's 2 deg (a chosen limit, 0.1 g)."""
 ALT_TOLERANCE_M = 15.0
 """A climb has reached its height, and a level phase held it, within this distance."""
 HEADING_TOLERANCE_DEG = 1.0
@@ -78,6 +89,11 @@ class Phase(ABC):
     def _keys(cls, s, aircraft, elevation_m):
         """{key: value} read from Section ``s`` in the order of the fields (the first bad key
         is the one reported); None for an optional key left out."""
+
+    def note(self, aircraft):
+        """A line saying what of this phase ``aircraft`` cannot do as asked (None: it can);
+        load_scenario collects them and ``fly`` prints them."""
+        return None
 
     def targets(self):
         """run.json's ``targets`` (docs/formats.md): the keys that are set, in field order."""
@@ -156,6 +172,12 @@ def _speed_mps(s, aircraft):
         high=300.0,
         why=f" (the {aircraft.name}'s envelope)",
     )
+
+
+def _throttle_for(aircraft, climb_mps):
+    """The throttle at which ``aircraft`` sustains the vertical speed ``climb_mps`` (m/s),
+    from Aircraft.climb_rate_mps."""
+    return aircraft.level_throttle + climb_mps / aircraft.climb_mps_per_throttle
 
 
 def _bank_deg(s):
@@ -268,7 +290,34 @@ class Climb(Phase):
                 "pitch_min_deg",
                 f"{phase.pitch_min_deg:g} deg is above pitch_max_deg {phase.pitch_max_deg:g} deg",
             )
+        rate_mps = aircraft.climb_rate_mps(phase.throttle)
+        if rate_mps < MIN_CLIMB_MPS:
+            s.fail(
+                "throttle",
+                f"{phase.throttle:g}: the {aircraft.name} climbs at {rate_mps:.1f} m/s at this "
+                f"thrust ({aircraft.path.name}: level_throttle {aircraft.level_throttle:g}); "
+                f"expected at least {_throttle_for(aircraft, MIN_CLIMB_MPS):.2f} for a climb "
+                f"of {MIN_CLIMB_MPS:g} m/s",
+            )
         return phase
+
+    def note(self, aircraft):
+        """The climb asked faster than the phase's thrust sustains: the pilot climbs at what
+        the thrust gives (_ClimbLaw) and the line says how fast that is."""
+        rate_mps = aircraft.climb_rate_mps(self.throttle)
+        if self.climb_mps <= rate_mps:
+            return None
+        needed = _throttle_for(aircraft, self.climb_mps)
+        hint = (
+            f"throttle {needed:.2f} would give {self.climb_mps:g} m/s"
+            if needed <= 1.0
+            else f"not even full thrust gives {self.climb_mps:g} m/s"
+        )
+        return (
+            f"phase {self.name!r}: at throttle {self.throttle:g} the {aircraft.name} climbs at "
+            f"about {rate_mps:.1f} m/s near the ground, not the climb_mps {self.climb_mps:g} "
+            f"m/s asked; the pilot keeps its speed and climbs at what the thrust gives ({hint})"
+        )
 
     @classmethod
     def _keys(cls, s, aircraft, elevation_m):
@@ -282,8 +331,10 @@ class Climb(Phase):
         }
 
     def estimate_s(self, aircraft, height_m, heading_deg):
-        """The height to climb over ``climb_mps``."""
-        return abs(self.alt_m - height_m) / self.climb_mps
+        """The height to climb over ``climb_mps``, or over the rate the thrust sustains
+        (Aircraft.climb_rate_mps) if that is less."""
+        rate_mps = min(self.climb_mps, max(aircraft.climb_rate_mps(self.throttle), MIN_CLIMB_MPS))
+        return abs(self.alt_m - height_m) / rate_mps
 
     def height_after_m(self, height_m):
         return self.alt_m
@@ -295,16 +346,59 @@ class Climb(Phase):
 
 
 class _ClimbLaw(Law):
+    """The climb on energy (total energy control, Lambregts 1983): the phase's thrust sets
+    the rate of the aircraft's specific energy h_E = h + V^2/(2 g) (V the speed relative to
+    the air, the ground speed here: the scenarios fly in still air), and the pitch splits it
+    between height and speed. The vertical speed commanded is the one that spends that rate
+    on height while the calibrated airspeed returns to the one the climb began at, with the
+    time constant SPEED_TAU_S:
+
+        vs_cmd = dh_E/dt + (vc - vc_0) V / (g SPEED_TAU_S)
+
+    (from dh_E/dt = v_up + V dV/dt / g with dV/dt = -(vc - vc_0)/SPEED_TAU_S), at most
+    ``climb_mps`` and toward ``alt_m`` near the top, at least MIN_CLIMB_MPS: the climb keeps
+    climbing, and an aircraft that cannot sustain even that loses speed until the envelope
+    stops the flight (Climb.from_section refuses a thrust that cannot near the ground). The
+    command moves by at most CLIMB_EASE_MPS2 each second. Pitch stays within
+    [pitch_min_deg, pitch_max_deg]."""
+
     def __init__(self, phase, pilot):
         super().__init__(phase, pilot)
         self.pitch_range_rad = (
             math.radians(phase.pitch_min_deg),
             math.radians(phase.pitch_max_deg),
         )
+        self.speed_ref_mps = None
+        self.energy_height_m = None
+        self.energy_rate_mps = None
+        """dh_E/dt, low-passed over ENERGY_FILTER_S (m/s; None before the second sample)."""
+        self.vs_cmd_mps = None
+        """The vertical speed commanded, eased by CLIMB_EASE_MPS2 (m/s; None before)."""
 
     def step(self, s, t_s):
         phase, pilot = self.phase, self.pilot
-        pitch = pilot.pitch_for_height(s, phase.alt_m, phase.climb_mps, *self.pitch_range_rad)
+        speed2 = s[V_ENU[0]] ** 2 + s[V_ENU[1]] ** 2 + s[V_ENU[2]] ** 2
+        energy_height_m = s[ALT] + speed2 / (2.0 * STANDARD_GRAVITY_MPS2)
+        if self.energy_height_m is None:
+            self.speed_ref_mps = s[VC]
+        else:
+            rate = (energy_height_m - self.energy_height_m) / pilot.dt_s
+            if self.energy_rate_mps is None:
+                self.energy_rate_mps = rate
+            self.energy_rate_mps += (rate - self.energy_rate_mps) * pilot.dt_s / ENERGY_FILTER_S
+        self.energy_height_m = energy_height_m
+        vs_cmd = pilot.vertical_speed_for_height(s, phase.alt_m, phase.climb_mps)
+        if self.energy_rate_mps is not None:
+            sustained = self.energy_rate_mps + (s[VC] - self.speed_ref_mps) * math.sqrt(speed2) / (
+                STANDARD_GRAVITY_MPS2 * SPEED_TAU_S
+            )
+            vs_cmd = min(vs_cmd, max(sustained, MIN_CLIMB_MPS))
+        if self.vs_cmd_mps is None:
+            self.vs_cmd_mps = s[V_ENU[2]]
+        step_mps = CLIMB_EASE_MPS2 * pilot.dt_s
+        self.vs_cmd_mps += min(max(vs_cmd - self.vs_cmd_mps, -step_mps), step_mps)
+        vs_cmd = self.vs_cmd_mps
+        pitch = pilot.pitch_for_vertical_speed(s, vs_cmd, *self.pitch_range_rad)
         pilot.attitude(s, pitch, pilot.bank_for_heading(HOLD_BANK_RAD))
         return abs(s[ALT] - phase.alt_m) < ALT_TOLERANCE_M
 

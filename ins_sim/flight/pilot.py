@@ -1,7 +1,8 @@
 """The pilot: closed-loop controllers that fly a scenario's phases within the manual's limits.
 
 Loops, outer to inner (run once per IMU sample, state in SI from jsbsim_fdm.FIELDS):
-    height -> vertical speed -> pitch -> elevator      (climb, level, turns)
+    height -> vertical speed -> pitch -> elevator      (level, turns)
+    energy rate, height -> vertical speed -> pitch      (climb: flight.phases._ClimbLaw)
     heading -> bank -> aileron                          (turns; wings level otherwise)
     airspeed -> throttle, within the aircraft's cruise range (level, turns)
 Pitch is held by a proportional-integral-derivative loop, bank by a proportional-derivative
@@ -29,6 +30,10 @@ LEVEL_CLIMB_MPS = 5.0
 """Largest vertical speed the height-hold commands."""
 PITCH_INTEGRAL_LIMIT_RAD_S = 0.5
 """Anti-windup bound of the pitch loop's integral, rad s."""
+FLAPS_RETRACT_S = 40.0
+"""Seconds to retract full flaps, step by step as a pilot does: the lift the flaps take away
+is made up by pitch slowly enough for the vertical-speed loop to follow (retracted at once,
+the 737's take-off flaps cost some 20 m of height)."""
 AIRBORNE_S = 0.5
 """Wheels off the ground this long: the aircraft has lifted off (a bounce is not a lift-off)."""
 
@@ -117,7 +122,8 @@ class Pilot(Flier):
         """Names of the phases, in order (the truth's phase column after 'alignment')."""
         self.fdm = fdm
         self.dt_s = dt_s
-        self._flaps_out = False
+        self._flaps = 0.0
+        """The flap command (fraction of full flaps)."""
         self._gear_down = True
         self.heading_rad = None
         """The aviation heading (rad), unwrapped: turns of more than a half circle add up."""
@@ -183,11 +189,11 @@ class Pilot(Flier):
 
     def set_takeoff_configuration(self):
         """Brakes off and the aircraft's take-off flaps (``_watch`` retracts them above
-        flaps_up_agl_m)."""
+        flaps_up_agl_m, over FLAPS_RETRACT_S)."""
         ac = self.aircraft
         self.fdm.brakes(0.0)
         self.fdm.flaps(ac.takeoff_flaps)
-        self._flaps_out = ac.takeoff_flaps > 0.0
+        self._flaps = ac.takeoff_flaps
 
     def hold_height(self, s, alt_m=None):
         """Hold ``alt_m`` (ellipsoidal, m); None keeps the height already held, or holds the
@@ -209,9 +215,9 @@ class Pilot(Flier):
             if self._gear_down and s[AGL] > ac.gear_up_agl_m:
                 self.fdm.gear(False)
                 self._gear_down = False
-            if self._flaps_out and s[AGL] > ac.flaps_up_agl_m:
-                self.fdm.flaps(0.0)
-                self._flaps_out = False
+            if self._flaps > 0.0 and s[AGL] > ac.flaps_up_agl_m:
+                self._flaps = max(0.0, self._flaps - self.dt_s / FLAPS_RETRACT_S)
+                self.fdm.flaps(self._flaps)
             if s[ALPHA] > ac.stall_alpha_rad:
                 raise FlightError(
                     name,
@@ -258,11 +264,22 @@ class Pilot(Flier):
             rudder = self.g.rudder_per_rad * s[BETA]
         return _clip(rudder, -1.0, 1.0)
 
+    def vertical_speed_for_height(self, s, alt_cmd_m, climb_mps):
+        """Vertical speed (m/s) toward the height alt_cmd_m, at most climb_mps either way."""
+        return _clip(self.g.vertical_speed_per_m * (alt_cmd_m - s[ALT]), -climb_mps, climb_mps)
+
     def pitch_for_height(self, s, alt_cmd_m, climb_mps, low_rad, high_rad):
         """Pitch command holding the vertical speed toward a height (integrator bumpless)."""
+        return self.pitch_for_vertical_speed(
+            s, self.vertical_speed_for_height(s, alt_cmd_m, climb_mps), low_rad, high_rad
+        )
+
+    def pitch_for_vertical_speed(self, s, vs_cmd_mps, low_rad, high_rad):
+        """Pitch command toward the vertical speed vs_cmd_mps (m/s) within [low_rad, high_rad];
+        the integrator stops while the command is clipped (anti-windup), and starts from
+        the pitch at the phase's start (bumpless)."""
         g = self.g
-        vs_cmd = _clip(g.vertical_speed_per_m * (alt_cmd_m - s[ALT]), -climb_mps, climb_mps)
-        error = vs_cmd - s[V_UP]
+        error = vs_cmd_mps - s[V_UP]
         base = self.pitch_base_rad + g.pitch_integral_per_m * error * self.dt_s
         pitch = base + g.pitch_per_mps * error
         if low_rad < pitch < high_rad:

@@ -69,6 +69,9 @@ class Scenario:
     description: str = ""
     gnss: tuple = ()
     """(name, sensors.gnss.GnssSettings) of each file of GNSS fixes ``fly`` also writes."""
+    notes: tuple = ()
+    """Lines saying what the aircraft cannot do as the phases ask (Phase.note); ``fly``
+    prints them."""
 
 
 def _phase(s, aircraft, elevation_m):
@@ -173,4 +176,5 @@ def load_scenario(path, seed=None):
         sensor_errors=sensor_errors,
         description=description,
         gnss=gnss,
+        notes=tuple(n for n in (p.note(aircraft) for p in phases) if n is not None),
     )

@@ -258,3 +258,36 @@ def test_an_unrelated_folder_is_not_replaced(tmp_path, capsys):
     assert "is not a Monte Carlo's folder" in capsys.readouterr().err
     assert (tmp_path / "mine" / "notes.txt").read_text() == "keep"
     assert os.listdir(tmp_path / "mine") == ["notes.txt"]
+
+
+def test_the_figure_has_one_legend_and_positions_in_km_when_large():
+    """Errors made up to reach 15 km in position (a free vertical channel's hour): the
+    position panels read in km, the velocities and angles in their own units, and the figure
+    has one legend naming each kind of line once, with nothing cut off."""
+    import numpy as np
+    from matplotlib.legend import Legend
+
+    from ins_sim.analysis.covariance import OUTPUTS
+    from ins_sim.montecarlo import page as mc_page
+    from ins_sim.montecarlo.realization import ERRORS
+
+    t = np.linspace(0.0, 3600.0, 50)
+    ramp = t / t[-1]
+    stats = {"nav_time_s": t}
+    for name in ERRORS:
+        peak = 15000.0 if name.endswith("_m") else 2.0
+        suffixes = ("mean", "std", "p95", "mean_model", "std_model") if name in OUTPUTS else ()
+        for suffix in suffixes + ("p50", "p95", "p99"):
+            stats[f"{name}_{suffix}"] = peak * ramp
+    series = np.stack([np.outer(ramp, np.full(len(ERRORS), 1.0e4)) for _ in range(3)])
+    fig = mc_page.figure(pd.DataFrame(stats), series, "t")
+    labels = {ax.get_ylabel() for ax in fig.axes if ax.get_ylabel()}
+    assert {"north position, km", "vertical position, km"} <= labels
+    assert "heading psi, arcmin" in labels
+    legends = fig.findobj(Legend)
+    assert len(legends) == 1
+    texts = [t.get_text() for t in legends[0].get_texts()]
+    assert len(texts) == len(set(texts)) and "model +-3 sigma" in texts and "runs" in texts
+    fig.canvas.draw()
+    box = legends[0].get_window_extent(fig.canvas.get_renderer())
+    assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= fig.bbox.x1 and box.y1 <= fig.bbox.y1

@@ -28,3 +28,6 @@ def test_the_first_flight_notebook_runs(tmp_path):
     )
     assert 0.0 < error_m < 10.0
     assert any("image/png" in o.get("data", {}) for o in nb.cells[5].outputs)
+    # the plot's time axis is the reports' navigation time, not the log's
+    assert 'set_index("nav_time_s")' in nb.cells[5].source
+    assert 'set_xlabel("navigation time, s")' in nb.cells[5].source

@@ -101,6 +101,12 @@ def test_a_folder_of_three_submissions_grades_into_the_right_table(made, tmp_pat
         (ROSTER[2], "v03", "not graded"),
     ]
     assert table[2]["note"].startswith(f"{bad}:8: ")
+    # each criterion's column named with its unit, its numbers at errors.csv's decimals
+    assert {"horizontal_end_m", "velocity_from_reference_mps", "coverage_s"} <= set(table[0])
+    cell = table[0]["horizontal_end_m"]
+    assert len(cell.partition(".")[2]) == 4 and float(cell) > 0.0
+    page_text = (made / "grades" / "class-grades.html").read_text()
+    assert "<th>horizontal_<wbr>end, m</th>" in page_text and 'class="wrap"' in page_text
     assert "horizontal_from_reference" in table[1]["failed"].split()
     printed = next(line for line in out.splitlines() if line.startswith(ROSTER[1]))
     assert "FAIL" in printed and "horizontal_from_reference" in printed.split()

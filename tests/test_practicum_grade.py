@@ -6,8 +6,10 @@ deg/s taken for rad/s, or for half the flight. The grader's numbers are checked 
 independent distance (ECEF), and the project's own navigate output passes through the
 command line, as the README tells a teacher to check the grader."""
 
+import base64
 import functools
 import json
+import re
 
 import numpy as np
 import pytest
@@ -16,9 +18,10 @@ from flights import flown
 
 from ins_sim import api, cli
 from ins_sim.files import runs, tables
-from ins_sim.practicum import grade, handout
+from ins_sim.practicum import grade, grade_page, handout
 from ins_sim.practicum.criteria import CRITERIA, load_criteria
 from ins_sim.practicum.trajectory import read_trajectory
+from ins_sim.report import page as report_page
 
 pytestmark = pytest.mark.xdist_group("takeoff")
 WGS84_A, WGS84_E2 = 6378137.0, 6.69437999014e-3  # NIMA TR8350.2 table 3.1, written again
@@ -161,6 +164,17 @@ def test_the_projects_own_navigator_passes_through_the_command_line(tmp_path, ca
     assert document["pass"] is True and document["trajectory"]["columns"] == 10
     page = (tmp_path / "g" / "grade.html").read_text()
     assert page.count("data:image/png;base64,") == 5 and "http" not in page
+    # each plot at its PNG's own size, with a caption; the track in km as report.png's
+    images = re.findall(r'base64,([^"]+)" width="(\d+)" height="(\d+)"', page)
+    assert len(images) == 5
+    for data, width, height in images:
+        assert report_page.png_size(base64.b64decode(data)) == (int(width), int(height))
+    assert page.count("<figcaption>") == 5 and "Ground track, km East and North" in page
+    _, key, _, _ = takeoff()
+    result = grade.grade(key, read_trajectory(nav), load_criteria())
+    ax = grade_page.track_figure(key, result).axes[0]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("East of start, km", "North of start, km")
+    assert max(abs(v) for v in ax.get_xlim()) < 200.0  # km: the take-off spans some 30
 
 
 def test_a_handout_holds_the_log_and_nothing_of_the_flight(tmp_path):

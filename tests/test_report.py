@@ -15,6 +15,7 @@ import pytest
 from circle import circle_truth
 from matplotlib.colors import to_hex, to_rgb
 from matplotlib.image import imread
+from matplotlib.text import Text
 
 from ins_sim import cli
 from ins_sim.exceptions import naming_parameters
@@ -24,6 +25,7 @@ from ins_sim.parameters import flag
 from ins_sim.report import captions, panels, plots
 from ins_sim.report import page as report_page
 from ins_sim.scoring import nav_errors
+from ins_sim.sensors.error_model import DESCRIPTIONS, MATRICES
 
 SETTINGS = {
     "scenario": "circle (synthetic)",
@@ -126,10 +128,14 @@ MARKS_MIN = (1, 5, 10, 30, 60)
 """Navigation times the summary quotes (issue 4), when the run reaches them to a sample."""
 
 
-def cell(x):
-    """A number as the summary table shows it (report/text.py): 3 decimals, exponent form
-    with 3 significant digits below 0.01 in its unit, 0 as 0.000."""
-    return f"{x:.3f}" if x == 0.0 or abs(x) >= 0.01 else f"{x:.2e}"
+def cells(values):
+    """Numbers as the summary table shows one quantity (report/text.py): 3 decimals, or as
+    many as keep 2 significant digits of its smallest nonzero magnitude, up to 6, beyond which
+    all in exponent form."""
+    nonzero = [abs(v) for v in values if v != 0.0]
+    decimals = 3 if not nonzero else max(3, 1 - int(np.floor(np.log10(min(nonzero)))))
+    spec = f".{decimals}f" if decimals <= 6 else ".1e"
+    return [f"{v:{spec}}" for v in values]
 
 
 def expected_summary_table(err):
@@ -148,7 +154,7 @@ def expected_summary_table(err):
     for column, label, unit in SUMMARY_QUANTITIES:
         x = err[column].to_numpy()
         figures = [x[-1], np.abs(x).max(), np.sqrt(np.mean(np.square(x)))]
-        rows.append([label, unit] + [cell(v) for v in figures + [x[k] for _, k in marks]])
+        rows.append([label, unit] + cells(figures + [x[k] for _, k in marks]))
     return header, rows
 
 
@@ -598,3 +604,45 @@ def test_truth_of_another_time_is_refused_before_anything_is_written(tmp_path, c
         and err.count("\n") == 1
     )
     assert not (run / runs.RESULT_FILES["nav"]).exists()
+
+
+def _longest_settings():
+    """SETTINGS whose navigated log has every sensor-error term set (the matrices full), the
+    longest text report.png's settings panel can be given."""
+    errors = {}
+    for key in DESCRIPTIONS:
+        errors[key] = (
+            [[0.0 if i == j else 1.2345e-4 for j in range(3)] for i in range(3)]
+            if key in MATRICES
+            else [1.2345e-3, -2.3456e-3, 3.4567e-3]
+        )
+    entry = {"imu": "imu-everything-at-once.txt", "seed": 123456, "preset": "tactical"}
+    return {
+        **SETTINGS,
+        "sensor_errors": {"everything-at-once": {**entry, "errors": errors}},
+    }, {**NAVIGATION, "imu": "imu-everything-at-once.txt"}
+
+
+def test_no_text_of_report_png_leaves_the_figure_whatever_the_settings(scored):
+    """Every text box of the figure (settings panel, titles, labels, legends) inside it, for
+    the longest settings text: every sensor-error term set."""
+    truth_rows, nav_rows, err, summary = scored
+    settings, navigation = _longest_settings()
+    notes = report_page.overview_notes(settings, navigation, summary)
+    assert sum(len(line) for line in notes) > 2000  # the long text this test is about
+    drawn = panels.overview_figure(truth_rows, nav_rows, err, "t", notes)
+    fig = drawn.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [
+        (t.get_text()[:30], t.get_window_extent(renderer))
+        for t in fig.findobj(Text)
+        if t.get_visible() and t.get_text().strip()
+    ]
+    assert any(label.startswith("aircraft 737") for label, _ in boxes)
+    outside = [
+        label
+        for label, b in boxes
+        if b.x0 < -0.5 or b.y0 < -0.5 or b.x1 > fig.bbox.x1 + 0.5 or b.y1 > fig.bbox.y1 + 0.5
+    ]
+    assert outside == []

@@ -185,6 +185,22 @@ def test_errors_csv_keeps_its_precision(track, tmp_path):
     )
 
 
+def test_a_quantity_has_one_number_format():
+    """The issue's column of 9.11e-03 and 0.016: one fixed-point format that keeps two
+    significant digits of the smallest (0.0091, 0.0160); decimals past six turn the whole
+    quantity to exponent form; the same decimals for every cell, so the points line up."""
+    show = text.formatter([9.11e-3, 0.016, None])
+    assert [show(9.11e-3), show(0.016), show(None)] == ["0.0091", "0.0160", "-"]
+    show = text.formatter([13.366, 6.683, 0.0])
+    assert [show(13.366), show(0.0)] == ["13.366", "0.000"]
+    show = text.formatter([2.5e-9, 1.0])
+    assert [show(2.5e-9), show(1.0)] == ["2.5e-09", "1.0e+00"]
+    for values in ([9.11e-3, 0.016], [123.4, 0.5, 0.05], [1e-4, 3.0]):
+        cells = [text.formatter(values)(v) for v in values]
+        assert len({len(c.partition(".")[2]) for c in cells}) == 1  # one format
+        assert all(float(c) == pytest.approx(v, rel=0.06) for c, v in zip(cells, values))
+
+
 def test_summary_table_reads_in_display_units(track):
     summary = nav_errors.summarise(
         nav_errors.errors(track, shifted(track, north_m=10.0, dpsi_deg=1.0 / 60.0))

@@ -21,10 +21,11 @@ from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, runs, tables
 from ins_sim.files.tables import time_keys
 from ins_sim.practicum import classroom, grade
-from ins_sim.practicum.criteria import load_criteria
+from ins_sim.practicum.criteria import CRITERIA, load_criteria
 from ins_sim.practicum.handout import check_target
 from ins_sim.practicum.trajectory import read_trajectory
 from ins_sim.report import page, settings_tables, text
+from ins_sim.scoring.nav_errors import ERROR_DECIMALS
 
 GRADES_DIR = "grades"
 CLASS_FILES = {"csv": "class-grades.csv", "html": "class-grades.html"}
@@ -173,13 +174,34 @@ def value_cell(entry, name):
     return text.display(entry.values.get(name)) if name in entry.values else "-"
 
 
+CSV_UNITS = {
+    "m": ("m", ERROR_DECIMALS["horizontal_m"]),
+    "m/s": ("mps", ERROR_DECIMALS["velocity_mps"]),
+    "arcmin": ("arcmin", ERROR_DECIMALS["psi_arcmin"]),
+    "s": ("s", ERROR_DECIMALS["nav_time_s"]),
+}
+"""A criterion's unit -> (suffix of its class-grades.csv column, decimals: errors.csv's)."""
+
+
+def csv_column(name):
+    """The class-grades.csv column of criterion ``name``: its name and unit suffix."""
+    return f"{name}_{CSV_UNITS[CRITERIA[name][0]][0]}"
+
+
 def table_csv(entries, names):
-    """class-grades.csv: one row per student (csv quoting: names and notes may hold commas)."""
+    """class-grades.csv: one row per student (csv quoting: names and notes may hold commas),
+    each criterion's column named with its unit (``horizontal_end_m``) and rounded to the
+    decimals of errors.csv in that unit."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["student", "variant", "file", "result", "failed", *names, "note"])
+    writer.writerow(
+        ["student", "variant", "file", "result", "failed", *map(csv_column, names), "note"]
+    )
     for e in entries:
-        values = [repr(e.values[n]) if e.values.get(n) is not None else "" for n in names]
+        values = [
+            f"{e.values[n]:.{CSV_UNITS[CRITERIA[n][0]][1]}f}" if e.values.get(n) is not None else ""
+            for n in names
+        ]
         writer.writerow(
             [e.student, e.variant, e.file, e.result, " ".join(e.failed)] + values + [e.note]
         )
@@ -219,11 +241,16 @@ def criterion_unit(criteria, name):
 
 
 def class_page(key, entries, names, criteria, unknown):
-    """class-grades.html: the table with a link to each graded student's page."""
+    """class-grades.html: the table with a link to each graded student's page beside the
+    name, one number format a criterion (text.formatter), headers with their units; long
+    names, files and notes wrap, so that the table fits a 1 280 px window."""
+    header = ["student", "page", "variant", "result", "failed"] + [
+        f"{n}, {criterion_unit(criteria, n)}" for n in names
+    ]
     head = "".join(
-        f"<th>{html.escape(h)}</th>"
-        for h in ["student", "variant", "file", "result", "failed", *names, "note", "page"]
+        f"<th>{html.escape(h).replace('_', '_<wbr>')}</th>" for h in header + ["file", "note"]
     )
+    shows = {n: text.formatter([e.values.get(n) for e in entries]) for n in names}
     body = []
     for e in entries:
         link = (
@@ -231,13 +258,15 @@ def class_page(key, entries, names, criteria, unknown):
             if e.result in ("pass", "fail")
             else ""
         )
-        cells = [e.student, e.variant, e.file, e.result, " ".join(e.failed)] + [
-            value_cell(e, n) for n in names
-        ]
+        numbers = [shows[n](e.values.get(n)) if n in e.values else "-" for n in names]
         body.append(
-            "<tr>"
-            + "".join(f"<td>{html.escape(c)}</td>" for c in cells)
-            + f"<td>{html.escape(e.note)}</td><td>{link}</td></tr>"
+            f"<tr><td>{html.escape(e.student)}</td><td>{link}</td>"
+            + "".join(
+                f"<td>{html.escape(c)}</td>" for c in [e.variant, e.result, " ".join(e.failed)]
+            )
+            + "".join(f'<td class="num">{html.escape(c)}</td>' for c in numbers)
+            + f'<td class="wrap">{html.escape(e.file)}</td>'
+            + f'<td class="wrap">{html.escape(e.note)}</td></tr>'
         )
     table = f"<table><tr>{head}</tr>{''.join(body)}</table>"
     bounds = page.html_table(

@@ -6,8 +6,9 @@ student and of the references against the flight. Self-contained, as report.html
 
 from matplotlib.ticker import ScalarFormatter
 
+from ins_sim.constants import KM_M
 from ins_sim.report import page, panels, plots, settings_tables
-from ins_sim.report.text import display
+from ins_sim.report.text import formatter
 
 TRACK_IN = (7.0, 6.0)
 TRACK_MARGINS = {"left": 0.13, "right": 0.97, "bottom": 0.09, "top": 0.94}
@@ -36,8 +37,8 @@ def _style(ax, legend=True):
 
 
 def track_figure(key, result):
-    """The ground track in metres East and North of the start: flight, reference (gravity
-    of eq. 2.1) and student."""
+    """The ground track in km East and North of the start (as report.png's): flight,
+    reference (gravity of eq. 2.1) and student."""
     fig = plots.new_figure(TRACK_IN, TRACK_MARGINS)
     ax = fig.add_subplot()
     reference = key.references["manual"]
@@ -49,13 +50,13 @@ def track_figure(key, result):
         (result.rows, STUDENT_STYLE),
     )
     for rows, style in lines:
-        east, north = panels.track_m(rows, origin)
+        east, north = (x / KM_M for x in panels.track_m(rows, origin))
         ax.plot(*plots.stride(east, north), **style)
         ax.plot(east[-1], north[-1], marker="s", color=style["color"], linestyle="none")
     ax.plot(0.0, 0.0, marker="o", color="tab:green", linestyle="none", label="start")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("East of start, m")
-    ax.set_ylabel("North of start, m")
+    ax.set_xlabel("East of start, km")
+    ax.set_ylabel("North of start, km")
     ax.set_title("Ground track (squares: last rows)")
     _style(ax)
     return fig
@@ -89,42 +90,57 @@ def error_figure(key, result, column, ylabel, title):
 
 
 def criteria_html(entries):
-    """The criteria table: value, bound and how the bound was made."""
-    rows = [
-        [
-            e["name"],
-            e["what"],
-            display(e["value"]),
-            display(e["bound"]),
-            f"{e['factor']:g} x {display(e['base'])} + {e['margin']:g}",
-            e["unit"],
-            "pass" if e["pass"] else "FAIL",
-        ]
-        for e in entries
-    ]
+    """The criteria table: value, bound and how the bound was made, one number format a
+    criterion (text.formatter)."""
+    rows = []
+    for e in entries:
+        show = formatter([e["value"], e["bound"], e["base"]])
+        rows.append(
+            [
+                e["name"],
+                e["what"],
+                show(e["value"]),
+                show(e["bound"]),
+                f"{e['factor']:g} x {show(e['base'])} + {e['margin']:g}",
+                e["unit"],
+                "pass" if e["pass"] else "FAIL",
+            ]
+        )
     header = ["criterion", "what", "value", "bound", "bound = factor x base + margin"]
     return page.html_table(header + ["unit", "result"], rows)
 
 
 def references_html(document):
-    """A table of the reference solutions' errors against the flight at their end."""
-    rows = []
-    for gravity, s in document["references"].items():
-        e = s["errors"]
-        rows.append(
-            [
-                gravity,
-                display(e["horizontal_m"]["end"]),
-                display(e["up_m"]["end"]),
-                display(e["velocity_mps"]["end"]),
-                display(e["psi_arcmin"]["end"]),
-            ]
-        )
+    """A table of the reference solutions' errors against the flight at their end, one
+    number format a column."""
+    names = ("horizontal_m", "up_m", "velocity_mps", "psi_arcmin")
+    gravities = list(document["references"])
+    values = [[document["references"][g]["errors"][n]["end"] for n in names] for g in gravities]
+    shows = [formatter(column) for column in zip(*values)]
+    rows = [
+        [gravity] + [show(v) for show, v in zip(shows, row)]
+        for gravity, row in zip(gravities, values)
+    ]
     header = ["gravity", "horizontal, m", "height, m", "|dV|, m/s", "heading, arcmin"]
     return (
         "<p>The package's navigator (the manual's method) on the same log, errors against "
         "the flight at the end of the log.</p>" + page.html_table(header, rows, numeric_from=1)
     )
+
+
+CAPTIONS = {
+    "track": "Ground track, km East and North of the start: the flight (truth), the reference "
+    "solution (the package's navigator, the manual's gravity) and the student's trajectory; "
+    "squares mark the last rows.",
+    "horizontal_m": "Horizontal position error against navigation time: the student's (red, "
+    "dashed) and each reference solution's, over the flight's phases (shaded).",
+    "up_m": "Height error against navigation time: the free vertical channel grows "
+    "without bound, the same way in the student's and the references' solutions.",
+    "velocity_mps": "Velocity error |dV| against navigation time, the student's and the "
+    "references'.",
+    "psi_arcmin": "Heading error psi against navigation time, in arcmin as in every table.",
+}
+"""The caption under each plot of grade.html."""
 
 
 def build(key, result, title=None):
@@ -138,9 +154,7 @@ def build(key, result, title=None):
         for name, ylabel, heading, needs in PANELS
         if result.trajectory.columns >= needs
     ]
-    images = "\n".join(
-        f"<figure>{page.img(plots.png_bytes(fig), name)}</figure>" for name, fig in figures
-    )
+    images = "\n".join(page.figure(plots.png_bytes(fig), CAPTIONS[name]) for name, fig in figures)
     facts = [
         ["file", tr["path"]],
         ["header", tr["header"] if tr["header"] is not None else "none"],

@@ -122,33 +122,36 @@ def compare_figure(results, truth_rows, title, log=None, liftoff_s=None):
 
 
 def table_rows(labels, results, summaries):
-    """One row of strings per result (TABLE_HEADER)."""
-    rows = []
-    for label, r, s in zip(labels, results, summaries):
+    """One row of strings per result (TABLE_HEADER), one number format a column
+    (text.formatter)."""
+    numbers = []
+    for s in summaries:
         e = s["errors"]
         kmph, nmiph = drift_rates(s["drift_rate_mps"])
-
-        def cell(x, factor=1.0):
-            return text.display(None if x is None else x * factor)
-
-        rows.append(
+        numbers.append(
             [
-                label,
-                "-" if r.config is None else r.config.method.label,
-                "-" if r.config is None else r.config.gravity.label,
-                f"{s['nav_time_s']:g}",
-                cell(e["horizontal_m"]["end"]),
-                cell(e["horizontal_m"]["max_abs"]),
-                cell(e["horizontal_m"]["rms"]),
-                cell(e["up_m"]["end"]),
-                cell(e["up_m"]["max_abs"]),
-                cell(e["velocity_mps"]["max_abs"]),
-                cell(e["psi_arcmin"]["max_abs"]),
-                cell(kmph),
-                cell(nmiph),
+                e["horizontal_m"]["end"],
+                e["horizontal_m"]["max_abs"],
+                e["horizontal_m"]["rms"],
+                e["up_m"]["end"],
+                e["up_m"]["max_abs"],
+                e["velocity_mps"]["max_abs"],
+                e["psi_arcmin"]["max_abs"],
+                kmph,
+                nmiph,
             ]
         )
-    return rows
+    shows = [text.formatter(column) for column in zip(*numbers)]
+    return [
+        [
+            label,
+            "-" if r.config is None else r.config.method.label,
+            "-" if r.config is None else r.config.gravity.label,
+            f"{s['nav_time_s']:g}",
+        ]
+        + [show(v) for show, v in zip(shows, row)]
+        for label, r, s, row in zip(labels, results, summaries, numbers)
+    ]
 
 
 def build(names, results, scored, log=None):

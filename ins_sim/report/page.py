@@ -10,7 +10,7 @@ sheets or images by URL; the panels are PNG data cut from the one drawing of rep
 
 import base64
 import html
-import textwrap
+import struct
 
 from matplotlib.colors import to_hex
 
@@ -22,15 +22,13 @@ body { font-family: sans-serif; max-width: 100em; margin: 1em auto; padding: 0 1
 table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
 th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; vertical-align: top; }
 td.num { text-align: right; font-family: monospace; }
+td.wrap { min-width: 10em; overflow-wrap: anywhere; }
 th { background: #eee; text-align: left; }
 .panels { display: grid; grid-template-columns: repeat(auto-fit, minmax(36em, 1fr)); gap: 1.5em; }
-img { max-width: 100%; }
-figure { margin: 0; }
-figure img { width: 100%; height: auto; }
+img { max-width: 100%; height: auto; }
+figure { margin: 0 0 1em; }
 figcaption { font-size: 0.92em; line-height: 1.35; }
 """
-NOTE_WIDTH = 100
-"""Characters per line of report.png's text panel."""
 PANEL_TITLES = {
     "track": "Ground track",
     "altitude": "Altitude",
@@ -72,10 +70,28 @@ def html_table(header, rows, numeric_from=None, styles=None):
     return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
+def png_size(png):
+    """(width, height) in pixels of PNG bytes, from the IHDR chunk (PNG specification, 11.2.2)."""
+    return struct.unpack(">II", png[16:24])
+
+
 def img(png, alt):
-    """An <img> holding the PNG bytes as a data URI."""
+    """An <img> holding the PNG bytes as a data URI, at the PNG's native size (the page's
+    style shrinks it, never stretches it, to a narrower window)."""
     data = base64.b64encode(png).decode("ascii")
-    return f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}">'
+    width, height = png_size(png)
+    return (
+        f'<img src="data:image/png;base64,{data}" width="{width}" height="{height}" '
+        f'alt="{html.escape(alt)}">'
+    )
+
+
+def figure(png, caption, lead=""):
+    """A <figure> of the PNG bytes at native size and its caption (``lead`` in bold before)."""
+    bold = f"<b>{html.escape(lead)}</b> " if lead else ""
+    return (
+        f"<figure>{img(png, caption)}<figcaption>{bold}{html.escape(caption)}</figcaption></figure>"
+    )
 
 
 def document(title, sections):
@@ -150,7 +166,8 @@ def title_of(settings, navigation):
 
 
 def overview_notes(settings, navigation, summary):
-    """The text panel of report.png: the settings that matter most, wrapped, and the summary."""
+    """The text panel of report.png: the settings that matter most (a line each, wrapped by
+    the figure) and the summary."""
     flight = dict(st.flight_rows(settings, summary["t_start_s"]))
     nav = dict(st.navigation_rows(navigation))
     chosen = sensor_errors_of(settings, navigation)
@@ -171,10 +188,7 @@ def overview_notes(settings, navigation, summary):
         f"start {flight.get('start', '-')}; lift-off {flight.get('lift-off', 'none')}",
         f"sensor errors: {errors}",
     ]
-    wrapped = [
-        part for line in lines for part in textwrap.wrap(line, NOTE_WIDTH, subsequent_indent="  ")
-    ]
-    return wrapped + [""] + text.format_summary(summary)
+    return lines + [""] + text.format_summary(summary)
 
 
 def build(scored, settings, navigation):
@@ -206,9 +220,7 @@ def build(scored, settings, navigation):
     png, cuts = plots.panel_pngs(overview.figure, overview.panels)
     words = captions.panel_captions(summary, overview.facts, note)
     figures = "\n".join(
-        f"<figure>{img(cuts[name], heading)}"
-        f"<figcaption><b>What you see.</b> {html.escape(words[name])}</figcaption></figure>"
-        for name, heading in PANEL_TITLES.items()
+        figure(cuts[name], words[name], lead="What you see.") for name in PANEL_TITLES
     )
     colours = plots.phase_colours(overview.facts["phases"])
     page_text = document(

@@ -29,6 +29,9 @@ GRID_MARGINS = {
     "wspace": 0.2,
     "hspace": 0.5,
 }
+NOTE_WIDTH = 110
+"""Characters per line of the text panel at its font of 7.5 pt (plots.fit_text widens the
+lines as it shrinks the font)."""
 LEGEND_TOP = 0.958
 """Top of the figure's legend of the phases, in figure fractions (below the title)."""
 TITLE_PAD_PT = 16.0
@@ -288,7 +291,8 @@ LAYOUT = (
 
 def overview_figure(truth_rows, nav_rows, err, title, notes, liftoff_s=None, vertical_note=None):
     """The Overview of a result: LAYOUT's panels, the phases named in a legend under the
-    ``title``, ``notes`` (lines) in the text panel, ``vertical_note`` in the vertical panel."""
+    ``title``, ``notes`` (lines, wrapped to fit, the summary table's kept whole) in the text
+    panel, ``vertical_note`` in the vertical panel."""
     axis = time_axis(truth_rows, err, liftoff_s)
     fig = plots.new_figure(FIGURE_IN, GRID_MARGINS)
     grid = fig.add_gridspec(len(LAYOUT), 2)
@@ -309,16 +313,17 @@ def overview_figure(truth_rows, nav_rows, err, title, notes, liftoff_s=None, ver
         )
     text = panels.pop("notes")
     text.axis("off")
-    text.text(
+    notes_text = text.text(
         0.0,
         1.0,
-        "\n".join(notes),
+        "",
         va="top",
         ha="left",
         family="monospace",
         fontsize=7.5,
         transform=text.transAxes,
     )
+    plots.fit_text(fig, notes_text, notes, NOTE_WIDTH)
     fig.suptitle(title, y=0.99)
     handles = plots.phase_legend_handles(axis.spans, liftoff_s, axis.factor, axis.unit)
     if handles:

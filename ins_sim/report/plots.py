@@ -9,6 +9,7 @@ panels are cut from that drawing (panel_pngs), not drawn again.
 """
 
 import io
+import textwrap
 
 import numpy as np
 from matplotlib import colormaps
@@ -36,6 +37,10 @@ STRIP = (1.0, 1.055)
 """Bottom and top of the phase strip above a time axes, in axes fractions."""
 NUMBER_MIN_FRACTION = 0.012
 """A phase's number is written in the strip when it spans at least this fraction of the axis."""
+MIN_TEXT_PT = 4.0
+"""Smallest font fit_text shrinks a text to (pt; legible when the PNG is zoomed)."""
+TEXT_SHRINK = 0.93
+"""Factor by which fit_text shrinks a font at each try."""
 TICK_POWER_LIMITS = (-2, 5)
 """Tick labels outside 1e-2..1e5 take a common power of ten, so that they stay short."""
 LIFTOFF_STYLE = {"color": "tab:blue", "linestyle": ":", "linewidth": 1.1}
@@ -45,11 +50,12 @@ on the left and below, title and phase strip above."""
 UNITS = {
     "length": (("km", 1.0 / KM_M, 1e4), ("m", 1.0, 0.1), ("cm", 100.0, 1e-3), ("mm", 1e3, 0.0)),
     "speed": (("m/s", 1.0, 1.0), ("cm/s", 100.0, 0.01), ("mm/s", 1e3, 0.0)),
-    "angle": (("deg", 1.0 / 60.0, 60.0), ("arcmin", 1.0, 0.1), ("arcsec", 60.0, 0.0)),
+    "angle": (("arcmin", 1.0, 0.0),),
 }
 """Display units of errors held in m, m/s and arcmin: (unit, factor, from this magnitude on,
 in the held unit). The first whose threshold the largest magnitude reaches is used, so that
-tick labels read 1.5 cm/s rather than 0.015 with an offset."""
+tick labels read 1.5 cm/s rather than 0.015 with an offset. Angle errors are in arcmin in
+every plot, as in every table."""
 
 
 def envelope(x, y, max_points=MAX_POINTS):
@@ -225,6 +231,30 @@ def plain(ax):
         formatter.set_powerlimits(TICK_POWER_LIMITS)
         axis.set_major_formatter(formatter)
     ax.grid(True, linewidth=0.4, alpha=0.6)
+
+
+def fit_text(fig, artist, lines, width_chars, min_pt=MIN_TEXT_PT):
+    """Set the Text ``artist`` to ``lines`` wrapped at ``width_chars`` characters (the
+    continuation of a line indented), shrinking its font, and widening the wrap with it, until
+    its box lies inside the Figure ``fig`` (no line cut off whatever its length), down to
+    ``min_pt``; returns the size (pt)."""
+    renderer = fig.canvas.get_renderer()
+    start_pt = size = artist.get_fontsize()
+    while True:
+        width = int(width_chars * start_pt / size)
+        artist.set_text(
+            "\n".join(
+                part or ""
+                for line in lines
+                for part in (textwrap.wrap(line, width, subsequent_indent="  ") or [""])
+            )
+        )
+        artist.set_fontsize(size)
+        box = artist.get_window_extent(renderer)
+        inside = box.x0 >= 0.0 and box.y0 >= 0.0 and box.x1 <= fig.bbox.x1 and box.y1 <= fig.bbox.y1
+        if inside or size <= min_pt:
+            return size
+        size = max(min_pt, size * TEXT_SHRINK)
 
 
 def new_figure(size_in, margins):

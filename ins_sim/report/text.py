@@ -1,14 +1,20 @@
 """Text the commands print: aligned text tables, the summary of errors against truth, and
 what ``navigate`` says of a result."""
 
+import math
+
 import numpy as np
 
 from ins_sim.constants import MINUTE_S
 from ins_sim.nav.earth import position_errors_m
 from ins_sim.scoring.nav_errors import SUMMARY_ROWS, drift_rates
 
-SMALL_DISPLAY = 0.01
-"""Table cells below this magnitude (in the display unit) print in exponent form, not as 0.000."""
+MIN_DECIMALS = 3
+"""Decimals of a table's numbers at least (mm in m, 0.001 arcmin)."""
+SIGNIFICANT = 2
+"""Significant digits the smallest nonzero number of a quantity keeps."""
+MAX_DECIMALS = 6
+"""Beyond this many decimals a quantity's numbers all print in exponent form."""
 
 
 def text_table(header, rows, left_columns=1):
@@ -28,35 +34,46 @@ def _mark_label(mark_s):
     return f"{mark_s / MINUTE_S:g} min"
 
 
+def formatter(values):
+    """The one format of a quantity's numbers in a table (a row or a column of one unit):
+    fixed-point with MIN_DECIMALS decimals, or as many as give its smallest nonzero magnitude
+    SIGNIFICANT digits, up to MAX_DECIMALS; past that, every number in exponent form. Returns
+    a function of one value (None: '-')."""
+    small = min(
+        (abs(v) for v in values if v is not None and v != 0.0 and math.isfinite(v)), default=None
+    )
+    decimals = MIN_DECIMALS
+    if small is not None:
+        decimals = max(MIN_DECIMALS, SIGNIFICANT - 1 - math.floor(math.log10(small)))
+    spec = f".{decimals}f" if decimals <= MAX_DECIMALS else f".{SIGNIFICANT - 1}e"
+
+    def show(value):
+        return "-" if value is None else f"{value:{spec}}"
+
+    return show
+
+
 def display(value):
-    """A table cell: 3 decimals, exponent form below SMALL_DISPLAY, '-' for None."""
-    if value is None:
-        return "-"
-    return f"{value:.3f}" if value == 0.0 or abs(value) >= SMALL_DISPLAY else f"{value:.2e}"
+    """One number alone in its quantity: formatter([value])(value)."""
+    return formatter([value])(value)
 
 
 def table(summary):
-    """The summary as a table of strings: (header, rows), display units m, m/s and arcmin."""
+    """The summary as a table of strings: (header, rows), display units m, m/s and arcmin, one
+    number format a row (formatter)."""
     header = ["error", "unit", "end", "max |.|", "RMS"] + [
         _mark_label(m) for m in summary["marks_s"]
     ]
 
-    def cell(value, factor):
-        return display(None if value is None else value * factor)
-
     rows = []
     for name, label, unit, factor in SUMMARY_ROWS:
         q = summary["errors"][name]
-        rows.append(
-            [
-                label,
-                unit,
-                cell(q["end"], factor),
-                cell(q["max_abs"], factor),
-                cell(q["rms"], factor),
-            ]
-            + [cell(v, factor) for v in q["at_marks"]]
-        )
+        values = [
+            None if v is None else v * factor
+            for v in [q["end"], q["max_abs"], q["rms"]] + list(q["at_marks"])
+        ]
+        show = formatter(values)
+        rows.append([label, unit] + [show(v) for v in values])
     return header, rows
 
 

@@ -87,6 +87,11 @@ def test_the_wheel_holds_every_subpackage_and_the_data(installed):
     assert sources <= names and data <= names
     assert len(data) >= 7
     assert "ins_sim/practicum/criteria.yaml" in names
+    templates = {
+        f"ins_sim/report/templates/{p.name}"
+        for p in (ROOT / "ins_sim" / "report" / "templates").glob("*.html")
+    }
+    assert len(templates) == 2 and templates <= names  # the pages' layout and parts
 
 
 def _read_only(package):

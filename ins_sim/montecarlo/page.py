@@ -104,11 +104,11 @@ def figure(stats, series, title):
 def html_page(summary, png, title):
     """montecarlo.html: the table at the end, the settings and the figure, self-contained."""
     n_runs, t_end = summary["runs"], summary["statistics"]["at_nav_time_s"][-1]
-    intro = (
-        f"<p>{n_runs} realizations of the sensor errors, navigated and scored against truth; "
+    intro = page.paragraph(
+        f"{n_runs} realizations of the sensor errors, navigated and scored against truth; "
         f"the values at the end of navigation ({t_end:g} s). Percentiles are of the error's "
         "magnitude; the model is the linearised navigator's covariance "
-        "(docs/montecarlo.md).</p>"
+        "(docs/montecarlo.md)."
     )
     header = ["error", "unit", "mean", "std", "model std", "std / model", "|e| 95 %", "|e| 99 %"]
     table = page.html_table(header, end_rows(summary["statistics"]), numeric_from=2)
@@ -119,7 +119,7 @@ def html_page(summary, png, title):
     return page.document(
         title,
         [
-            ("At the end of navigation", intro + table),
+            ("At the end of navigation", [intro, table]),
             ("Envelopes", figure_html),
             ("Settings", page.html_table(["setting", "value"], rows)),
         ],

@@ -12,7 +12,6 @@ solutions at the same last time is noted as looking like that variant's flight.
 """
 
 import csv
-import html
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -247,42 +246,38 @@ def class_page(key, entries, names, criteria, unknown):
     header = ["student", "page", "variant", "result", "failed"] + [
         f"{n}, {criterion_unit(criteria, n)}" for n in names
     ]
-    head = "".join(
-        f"<th>{html.escape(h).replace('_', '_<wbr>')}</th>" for h in header + ["file", "note"]
-    )
     shows = {n: text.formatter([e.values.get(n) for e in entries]) for n in names}
-    body = []
-    for e in entries:
-        link = (
-            f'<a href="{html.escape(e.variant)}/{grade.GRADE_FILES["html"]}">grade</a>'
-            if e.result in ("pass", "fail")
-            else ""
-        )
+    rows, links = [], {}
+    for i, e in enumerate(entries):
+        graded = e.result in ("pass", "fail")
+        if graded:
+            links[(i, 1)] = f"{e.variant}/{grade.GRADE_FILES['html']}"
         numbers = [shows[n](e.values.get(n)) if n in e.values else "-" for n in names]
-        body.append(
-            f"<tr><td>{html.escape(e.student)}</td><td>{link}</td>"
-            + "".join(
-                f"<td>{html.escape(c)}</td>" for c in [e.variant, e.result, " ".join(e.failed)]
-            )
-            + "".join(f'<td class="num">{html.escape(c)}</td>' for c in numbers)
-            + f'<td class="wrap">{html.escape(e.file)}</td>'
-            + f'<td class="wrap">{html.escape(e.note)}</td></tr>'
+        rows.append(
+            [e.student, "grade" if graded else "", e.variant, e.result, " ".join(e.failed)]
+            + numbers
+            + [e.file, e.note]
         )
-    table = f"<table><tr>{head}</tr>{''.join(body)}</table>"
+    first_number = len(header) - len(names)
+    classes = {k: "num" for k in range(first_number, len(header))}
+    classes.update({len(header): "wrap", len(header) + 1: "wrap"})
+    table = page.html_table(
+        header + ["file", "note"], rows, classes=classes, links=links, break_underscores=True
+    )
     bounds = page.html_table(
         ["criterion", "what", "bound = factor x base + margin", "unit"],
         [[c.name, c.what, f"{c.factor:g} x base + {c.margin:g}", c.unit] for c in criteria.items],
     )
     extra = (
-        f"<p>Not on the roster: {html.escape(', '.join(p.name for p in unknown))}</p>"
+        [page.paragraph(f"Not on the roster: {', '.join(p.name for p in unknown)}")]
         if unknown
-        else ""
+        else []
     )
     settings = [list(i) for i in settings_tables.dotted_rows(classroom.class_settings(key.folder))]
     return page.document(
         f"Class grades: {key.folder.name}",
         [
-            ("Students", table + extra),
+            ("Students", [table, *extra]),
             (f"Criteria ({criteria.source})", bounds),
             ("Class", page.html_table(["setting", "value"], settings)),
         ],

@@ -122,10 +122,13 @@ def references_html(document):
         for gravity, row in zip(gravities, values)
     ]
     header = ["gravity", "horizontal, m", "height, m", "|dV|, m/s", "heading, arcmin"]
-    return (
-        "<p>The package's navigator (the manual's method) on the same log, errors against "
-        "the flight at the end of the log.</p>" + page.html_table(header, rows, numeric_from=1)
-    )
+    return [
+        page.paragraph(
+            "The package's navigator (the manual's method) on the same log, errors against "
+            "the flight at the end of the log."
+        ),
+        page.html_table(header, rows, numeric_from=1),
+    ]
 
 
 CAPTIONS = {
@@ -154,7 +157,7 @@ def build(key, result, title=None):
         for name, ylabel, heading, needs in PANELS
         if result.trajectory.columns >= needs
     ]
-    images = "\n".join(page.figure(plots.png_bytes(fig), CAPTIONS[name]) for name, fig in figures)
+    images = [page.figure(plots.png_bytes(fig), CAPTIONS[name]) for name, fig in figures]
     facts = [
         ["file", tr["path"]],
         ["header", tr["header"] if tr["header"] is not None else "none"],
@@ -170,7 +173,7 @@ def build(key, result, title=None):
     return page.document(
         f"{title}: {verdict}",
         [
-            ("Criteria", f"<p><b>{verdict}</b></p>" + criteria_html(result.criteria)),
+            ("Criteria", [page.paragraph(verdict, bold=True), criteria_html(result.criteria)]),
             ("Trajectory", page.html_table(["", ""], facts)),
             ("Errors against the flight", page.summary_html(d["student"])),
             ("Reference solutions", references_html(d)),

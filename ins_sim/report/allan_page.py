@@ -100,11 +100,16 @@ def html_page(fit, title, png, ideal_name, dt_s):
         [
             (
                 "Fitted terms against the settings",
-                f"<p>The sensor errors alone (the log minus {ideal_name}) over the first "
-                f"{fit.samples * dt_s:g} s at rest; white: angle or velocity random walk, markov: "
-                "the Gauss-Markov bias instability and its correlation time, walk: rate random "
-                "walk (docs/montecarlo.md, 'Allan deviation of a log').</p>"
-                + page.html_table(header, html_rows, numeric_from=3),
+                [
+                    page.paragraph(
+                        f"The sensor errors alone (the log minus {ideal_name}) over the first "
+                        f"{fit.samples * dt_s:g} s at rest; white: angle or velocity random "
+                        "walk, markov: the Gauss-Markov bias instability and its correlation "
+                        "time, walk: rate random walk (docs/montecarlo.md, 'Allan deviation of "
+                        "a log')."
+                    ),
+                    page.html_table(header, html_rows, numeric_from=3),
+                ],
             ),
             ("Allan deviation", page.img(png, title)),
         ],

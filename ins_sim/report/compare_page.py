@@ -6,8 +6,6 @@ magnitudes differ by more than LOG_RATIO (an ideal log beside a tactical IMU's),
 ``log=True``; linear with ``log=False``.
 """
 
-import html
-
 import numpy as np
 
 from ins_sim.exceptions import named
@@ -175,20 +173,25 @@ def build(names, results, scored, log=None):
     )
     png = plots.png_bytes(figure)
     rows = table_rows(names, results, summaries)
-    details = "".join(
-        f"<h3>{html.escape(label)}</h3><p>{html.escape(str(r.nav_path))}</p>{page.summary_html(s)}"
+    details = [
+        block
         for label, r, s in zip(names, results, summaries)
-    )
+        for block in [page.heading(label), page.paragraph(str(r.nav_path)), *page.summary_html(s)]
+    ]
     flight = page.settings_html(results[0].settings)
     logged = [panel_title for name, *_, panel_title in COMPARE_PANELS if scales[name]]
     reading = (
-        "<p>Panels on a log scale (magnitudes): "
-        + ", ".join(html.escape(n) for n in logged)
-        + f"; results differing by more than {LOG_RATIO:g} times read so, magnitudes below "
-        f"1e-{LOG_DECADES} of the largest (zero included) on the axis' floor "
-        f"(compare {named('log')}, {named('no_log')} to choose).</p>"
+        [
+            page.paragraph(
+                "Panels on a log scale (magnitudes): "
+                + ", ".join(logged)
+                + f"; results differing by more than {LOG_RATIO:g} times read so, magnitudes "
+                f"below 1e-{LOG_DECADES} of the largest (zero included) on the axis' floor "
+                f"(compare {named('log')}, {named('no_log')} to choose)."
+            )
+        ]
         if logged
-        else ""
+        else []
     )
     page_text = page.document(
         title,
@@ -196,7 +199,7 @@ def build(names, results, scored, log=None):
             ("Results", page.html_table(TABLE_HEADER, rows, numeric_from=3)),
             (
                 "Errors against truth",
-                reading + page.img(png, "errors of the results against time"),
+                [*reading, page.img(png, "errors of the results against time")],
             ),
             ("Each result", details),
             ("Flight", flight),

@@ -6,12 +6,18 @@ legend of the plots' numbered bands), each panel of report.png with a paragraph 
 shows, and the settings as tables: the flight (run.json), the sensor errors of the log
 navigated, the navigator's. It links to nothing outside itself: no scripts, fonts, style
 sheets or images by URL; the panels are PNG data cut from the one drawing of report.png.
+
+Every HTML page of the package (report, compare, allan, grade, class grades, Monte Carlo) is
+built here from the Jinja2 templates in ``report/templates``, autoescaped: ``base.html``, the
+one layout, and the macros of ``parts.html`` (table, figure, paragraph, heading), each
+rendered to Markup that the layout places as it is.
 """
 
 import base64
-import html
 import struct
+from pathlib import Path
 
+import jinja2
 from matplotlib.colors import to_hex
 
 from ins_sim.report import captions, panels, plots, text
@@ -52,22 +58,40 @@ def sensor_errors_of(settings, navigation):
     return chosen or None
 
 
-def html_table(header, rows, numeric_from=None, styles=None):
-    """An HTML table; cells from column ``numeric_from`` on are right-aligned numbers;
-    ``styles`` maps (row, column) to a CSS style of that cell."""
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = []
-    for i, row in enumerate(rows):
-        cells = []
-        for k, c in enumerate(row):
-            numeric = numeric_from is not None and k >= numeric_from
-            style = (styles or {}).get((i, k))
-            attributes = (' class="num"' if numeric else "") + (
-                f' style="{html.escape(style)}"' if style else ""
-            )
-            cells.append(f"<td{attributes}>{html.escape(c)}</td>")
-        body.append(f"<tr>{''.join(cells)}</tr>")
-    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
+TEMPLATES = jinja2.Environment(
+    loader=jinja2.FileSystemLoader(Path(__file__).resolve().parent / "templates"),
+    autoescape=True,
+    trim_blocks=True,
+    lstrip_blocks=True,
+    keep_trailing_newline=True,
+    undefined=jinja2.StrictUndefined,
+)
+"""The pages' templates, autoescaped: text is escaped unless it is Markup of a macro."""
+PARTS = TEMPLATES.get_template("parts.html").module
+
+
+def html_table(
+    header, rows, numeric_from=None, styles=None, classes=None, links=None, break_underscores=False
+):
+    """An HTML table (Markup) of strings; cells from column ``numeric_from`` on are
+    right-aligned numbers; ``classes`` maps a column to its cells' CSS class, ``styles`` and
+    ``links`` (row, column) to a cell's CSS style and the address it links to;
+    ``break_underscores`` lets the header break after its underscores."""
+    classes = dict(classes or {})
+    if numeric_from is not None:
+        width = max([len(header)] + [len(r) for r in rows])
+        classes.update({k: "num" for k in range(numeric_from, width) if k not in classes})
+    return PARTS.table(header, rows, classes, styles or {}, links or {}, break_underscores)
+
+
+def paragraph(words, bold=False):
+    """A paragraph (Markup) of plain text."""
+    return PARTS.paragraph(words, bold)
+
+
+def heading(words):
+    """A sub-heading (h3, Markup) of plain text."""
+    return PARTS.heading(words)
 
 
 def png_size(png):
@@ -76,54 +100,47 @@ def png_size(png):
 
 
 def img(png, alt):
-    """An <img> holding the PNG bytes as a data URI, at the PNG's native size (the page's
-    style shrinks it, never stretches it, to a narrower window)."""
-    data = base64.b64encode(png).decode("ascii")
-    width, height = png_size(png)
-    return (
-        f'<img src="data:image/png;base64,{data}" width="{width}" height="{height}" '
-        f'alt="{html.escape(alt)}">'
-    )
+    """An <img> (Markup) holding the PNG bytes as a data URI, at the PNG's native size (the
+    page's style shrinks it, never stretches it, to a narrower window)."""
+    return PARTS.img(base64.b64encode(png).decode("ascii"), *png_size(png), alt)
 
 
 def figure(png, caption, lead=""):
-    """A <figure> of the PNG bytes at native size and its caption (``lead`` in bold before)."""
-    bold = f"<b>{html.escape(lead)}</b> " if lead else ""
-    return (
-        f"<figure>{img(png, caption)}<figcaption>{bold}{html.escape(caption)}</figcaption></figure>"
-    )
+    """A <figure> (Markup) of the PNG bytes at native size and its caption (``lead`` in bold
+    before)."""
+    return PARTS.figure(base64.b64encode(png).decode("ascii"), *png_size(png), caption, lead)
 
 
 def document(title, sections):
-    """A whole HTML document: sections are (heading, inner HTML)."""
-    parts = [f"<h2>{html.escape(h)}</h2>\n{inner}" for h, inner in sections]
-    return (
-        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-        f"<title>{html.escape(title)}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n"
-        f"<h1>{html.escape(title)}</h1>\n" + "\n".join(parts) + "\n</body>\n</html>\n"
+    """A whole HTML document from base.html: sections are (heading, blocks), the blocks a
+    Markup or a list of them (paragraph, html_table, figure, ...)."""
+    return TEMPLATES.get_template("base.html").render(
+        title=title,
+        style=jinja2.filters.Markup(STYLE),
+        sections=[(h, [b] if isinstance(b, str) else list(b)) for h, b in sections],
     )
 
 
 def summary_html(summary):
-    """The summary table and the drift-rate line."""
+    """The summary table and the drift-rate line (a list of Markup)."""
     header, rows = text.table(summary)
     intro = (
-        f"<p>Navigation minus truth over {summary['nav_time_s']:g} s of navigation "
+        f"Navigation minus truth over {summary['nav_time_s']:g} s of navigation "
         f"(t = {summary['t_start_s']:.2f} s to {summary['t_end_s']:.2f} s, {summary['samples']} "
-        "samples).</p>"
+        "samples)."
     )
-    return (
-        intro
-        + html_table(header, rows, numeric_from=2)
-        + f"<p>{html.escape(text.drift_line(summary))}</p>"
-    )
+    return [
+        paragraph(intro),
+        html_table(header, rows, numeric_from=2),
+        paragraph(text.drift_line(summary)),
+    ]
 
 
 def phases_html(settings, nav_t0_s, end_s, colours):
-    """The table of the flight's phases, each number on its colour in the plots."""
+    """The table of the flight's phases, each number on its colour in the plots (Markup)."""
     rows = st.phase_rows(settings, nav_t0_s, end_s)
     if not rows:
-        return "<p>no phases recorded in run.json</p>"
+        return paragraph("no phases recorded in run.json")
     styles = {
         (i, 0): f"background: {to_hex(colours[row[1]])}"
         for i, row in enumerate(rows)
@@ -133,30 +150,30 @@ def phases_html(settings, nav_t0_s, end_s, colours):
 
 
 def settings_html(settings, navigation=None, nav_t0_s=None):
-    """The settings as tables: the flight, the sensor errors of the log navigated, and (with
-    ``navigation``) the navigator's."""
+    """The settings as tables (a list of Markup): the flight, the sensor errors of the log
+    navigated, and (with ``navigation``) the navigator's."""
     parts = [
-        "<h3>Flight</h3>",
+        heading("Flight"),
         html_table(["setting", "value"], [list(r) for r in st.flight_rows(settings, nav_t0_s)])
         if settings
-        else "<p>no run.json beside the log</p>",
+        else paragraph("no run.json beside the log"),
     ]
     if navigation is not None:
-        parts.append("<h3>Sensor errors of the log navigated</h3>")
+        parts.append(heading("Sensor errors of the log navigated"))
         chosen = sensor_errors_of(settings, navigation)
         if chosen is None:
-            parts.append("<p>none: the ideal log</p>")
+            parts.append(paragraph("none: the ideal log"))
         for name, entry in (chosen or {}).items():
             rows = st.sensor_error_rows(entry.get("errors") or {})
-            parts.append(f"<p>{html.escape(st.sensor_errors_line(name, entry))}</p>")
+            parts.append(paragraph(st.sensor_errors_line(name, entry)))
             parts.append(
-                html_table(st.ERROR_HEADER, rows, numeric_from=2) if rows else "<p>all zero</p>"
+                html_table(st.ERROR_HEADER, rows, numeric_from=2) if rows else paragraph("all zero")
             )
-        parts.append("<h3>Navigation</h3>")
+        parts.append(heading("Navigation"))
         parts.append(
             html_table(["setting", "value"], [list(r) for r in st.navigation_rows(navigation)])
         )
-    return "\n".join(parts)
+    return parts
 
 
 def title_of(settings, navigation):
@@ -219,9 +236,7 @@ def build(scored, settings, navigation):
     )
     png, cuts = plots.panel_pngs(overview.figure, overview.panels)
     words = captions.panel_captions(summary, overview.facts, note)
-    figures = "\n".join(
-        figure(cuts[name], words[name], lead="What you see.") for name in PANEL_TITLES
-    )
+    figures = [figure(cuts[name], words[name], lead="What you see.") for name in PANEL_TITLES]
     colours = plots.phase_colours(overview.facts["phases"])
     page_text = document(
         title,
@@ -231,7 +246,7 @@ def build(scored, settings, navigation):
                 "Flight phases",
                 phases_html(settings, summary["t_start_s"], summary["t_end_s"], colours),
             ),
-            ("Plots", f'<div class="panels">\n{figures}\n</div>'),
+            ("Plots", PARTS.panels(figures)),
             ("Settings", settings_html(settings, navigation, summary["t_start_s"])),
         ],
     )

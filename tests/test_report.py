@@ -646,3 +646,35 @@ def test_no_text_of_report_png_leaves_the_figure_whatever_the_settings(scored):
         if b.x0 < -0.5 or b.y0 < -0.5 or b.x1 > fig.bbox.x1 + 0.5 or b.y1 > fig.bbox.y1 + 0.5
     ]
     assert outside == []
+
+
+def test_pages_escape_what_they_are_given():
+    """The templates autoescape: text with markup in it (a student's name, a note, a file
+    name) is shown as typed, in the title, a paragraph, a table cell, a link and a caption;
+    the layout's own markup is not escaped."""
+    nasty = '<script>alert("x")</script> & Co'
+    shown = "&lt;script&gt;alert(&#34;x&#34;)&lt;/script&gt; &amp; Co"
+    png = plots.png_bytes(panels.plots.new_figure((1.0, 1.0), {}))
+    text_ = report_page.document(
+        nasty,
+        [
+            (nasty, report_page.paragraph(nasty)),
+            (
+                "table",
+                [
+                    report_page.html_table(
+                        ["a_b", nasty],
+                        [[nasty, "x"]],
+                        links={(0, 1): nasty},
+                        break_underscores=True,
+                    ),
+                    report_page.figure(png, nasty, lead=nasty),
+                ],
+            ),
+        ],
+    )
+    assert "<script>" not in text_
+    assert text_.count(shown) == 10  # title, h1, h2, p, th, td, href, alt, lead, caption
+    assert f"<title>{shown}</title>" in text_ and f"<h1>{shown}</h1>" in text_
+    assert "<th>a_<wbr>b</th>" in text_ and f'<a href="{shown}">x</a>' in text_
+    assert text_.startswith("<!DOCTYPE html>") and "<style>" in text_

@@ -2,9 +2,11 @@
 ``chromium --headless``) at 1 280 px: no page is wider than the window, every image loads
 at a nonzero size, and a screenshot of each is taken. The pages come from a stationary run
 (make_run) through the command line: navigate (report.html), compare, grade, corrupt then
-allan and montecarlo (the class page, which needs a class of flights, is not among them).
-Skipped, saying so, where chromium is not installed (CI installs it, .ci/run)."""
+allan and montecarlo, and a class of three at rest graded (class-grades.html, with names
+long enough to wrap). Skipped, saying so, where chromium is not installed (CI installs it,
+.ci/run)."""
 
+import csv
 import json
 import re
 import shutil
@@ -95,6 +97,20 @@ def pages(tmp_path_factory, make_run):
         "--out",
         tmp / "mc",
     )
+    # a class of three at rest with long names that must wrap; one submission, one missing
+    roster = tmp / "roster.txt"
+    roster.write_text(
+        "Иванова-Петрова Анна-Мария Александровна\nO'Brien & <Sons>, Seán\nThird Student\n",
+        encoding="utf-8",
+    )
+    ok("class", run, "--roster", roster, "--seed", "4", "--out", tmp / "class")
+    with open(tmp / "class" / "key" / "roster.csv", encoding="utf-8", newline="") as f:
+        first = next(csv.DictReader(f))
+    ok("navigate", tmp / "class" / "key" / first["run"], "--imu", first["imu"], "--out", tmp / "v")
+    subs = tmp / "subs"
+    subs.mkdir()
+    shutil.copy(tmp / "v" / "nav.csv", subs / f"{first['student']}.csv")
+    ok("grade", tmp / "class", subs, "--out", tmp / "class-grades")
     written = sorted(p for p in tmp.rglob("*.html") if not p.name.startswith("probed-"))
     return written, tmp
 
@@ -102,9 +118,17 @@ def pages(tmp_path_factory, make_run):
 def test_every_page_fits_1280_px_and_its_images_load(pages):
     written, tmp = pages
     kinds = {p.name for p in written}
-    assert {"report.html", "compare.html", "grade.html", "allan.html", "montecarlo.html"} <= kinds
+    assert {
+        "report.html",
+        "compare.html",
+        "grade.html",
+        "allan.html",
+        "montecarlo.html",
+        "class-grades.html",
+    } <= kinds
     for page in written:
         facts, shot = _render(page, tmp)
         assert facts["scroll_width"] <= WINDOW_PX[0], (page, facts)
-        assert facts["images"] >= 1 and facts["broken"] == 0, (page, facts)
+        assert facts["broken"] == 0, (page, facts)
+        assert facts["images"] >= (page.name != "class-grades.html"), (page, facts)  # plots
         assert shot.is_file() and shot.stat().st_size > 1000, page

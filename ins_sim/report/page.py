@@ -28,7 +28,7 @@ body { font-family: sans-serif; max-width: 100em; margin: 1em auto; padding: 0 1
 table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
 th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; vertical-align: top; }
 td.num { text-align: right; font-family: monospace; }
-td.wrap { min-width: 10em; overflow-wrap: anywhere; }
+td.wrap { min-width: 6em; overflow-wrap: anywhere; }
 th { background: #eee; text-align: left; }
 .panels { display: grid; grid-template-columns: repeat(auto-fit, minmax(36em, 1fr)); gap: 1.5em; }
 img { max-width: 100%; height: auto; }

@@ -6,8 +6,6 @@ magnitudes differ by more than LOG_RATIO (an ideal log beside a tactical IMU's),
 ``log=True``; linear with ``log=False``.
 """
 
-import html
-
 import numpy as np
 
 from ins_sim.exceptions import named
@@ -122,33 +120,36 @@ def compare_figure(results, truth_rows, title, log=None, liftoff_s=None):
 
 
 def table_rows(labels, results, summaries):
-    """One row of strings per result (TABLE_HEADER)."""
-    rows = []
-    for label, r, s in zip(labels, results, summaries):
+    """One row of strings per result (TABLE_HEADER), one number format a column
+    (text.formatter)."""
+    numbers = []
+    for s in summaries:
         e = s["errors"]
         kmph, nmiph = drift_rates(s["drift_rate_mps"])
-
-        def cell(x, factor=1.0):
-            return text.display(None if x is None else x * factor)
-
-        rows.append(
+        numbers.append(
             [
-                label,
-                "-" if r.config is None else r.config.method.label,
-                "-" if r.config is None else r.config.gravity.label,
-                f"{s['nav_time_s']:g}",
-                cell(e["horizontal_m"]["end"]),
-                cell(e["horizontal_m"]["max_abs"]),
-                cell(e["horizontal_m"]["rms"]),
-                cell(e["up_m"]["end"]),
-                cell(e["up_m"]["max_abs"]),
-                cell(e["velocity_mps"]["max_abs"]),
-                cell(e["psi_arcmin"]["max_abs"]),
-                cell(kmph),
-                cell(nmiph),
+                e["horizontal_m"]["end"],
+                e["horizontal_m"]["max_abs"],
+                e["horizontal_m"]["rms"],
+                e["up_m"]["end"],
+                e["up_m"]["max_abs"],
+                e["velocity_mps"]["max_abs"],
+                e["psi_arcmin"]["max_abs"],
+                kmph,
+                nmiph,
             ]
         )
-    return rows
+    shows = [text.formatter(column) for column in zip(*numbers)]
+    return [
+        [
+            label,
+            "-" if r.config is None else r.config.method.label,
+            "-" if r.config is None else r.config.gravity.label,
+            f"{s['nav_time_s']:g}",
+        ]
+        + [show(v) for show, v in zip(shows, row)]
+        for label, r, s, row in zip(labels, results, summaries, numbers)
+    ]
 
 
 def build(names, results, scored, log=None):
@@ -172,20 +173,25 @@ def build(names, results, scored, log=None):
     )
     png = plots.png_bytes(figure)
     rows = table_rows(names, results, summaries)
-    details = "".join(
-        f"<h3>{html.escape(label)}</h3><p>{html.escape(str(r.nav_path))}</p>{page.summary_html(s)}"
+    details = [
+        block
         for label, r, s in zip(names, results, summaries)
-    )
+        for block in [page.heading(label), page.paragraph(str(r.nav_path)), *page.summary_html(s)]
+    ]
     flight = page.settings_html(results[0].settings)
     logged = [panel_title for name, *_, panel_title in COMPARE_PANELS if scales[name]]
     reading = (
-        "<p>Panels on a log scale (magnitudes): "
-        + ", ".join(html.escape(n) for n in logged)
-        + f"; results differing by more than {LOG_RATIO:g} times read so, magnitudes below "
-        f"1e-{LOG_DECADES} of the largest (zero included) on the axis' floor "
-        f"(compare {named('log')}, {named('no_log')} to choose).</p>"
+        [
+            page.paragraph(
+                "Panels on a log scale (magnitudes): "
+                + ", ".join(logged)
+                + f"; results differing by more than {LOG_RATIO:g} times read so, magnitudes "
+                f"below 1e-{LOG_DECADES} of the largest (zero included) on the axis' floor "
+                f"(compare {named('log')}, {named('no_log')} to choose)."
+            )
+        ]
         if logged
-        else ""
+        else []
     )
     page_text = page.document(
         title,
@@ -193,7 +199,7 @@ def build(names, results, scored, log=None):
             ("Results", page.html_table(TABLE_HEADER, rows, numeric_from=3)),
             (
                 "Errors against truth",
-                reading + page.img(png, "errors of the results against time"),
+                [*reading, page.img(png, "errors of the results against time")],
             ),
             ("Each result", details),
             ("Flight", flight),

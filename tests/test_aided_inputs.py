@@ -250,5 +250,5 @@ def test_the_band_picture_shows_each_error_in_its_band(aided_run):
         assert (outage.get_x(), outage.get_x() + outage.get_width()) == (5.0, 15.0)
         dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
         assert sorted(line.get_xdata()[0] for line in dashed) == [2.0, 7.0]  # nav time
-    html_a = page.aided_html(errors, part, "t")
+    html_a = "".join(page.aided_html(errors, part, "t"))
     assert "gnss 3 (2 gated)" in html_a and "data:image/png;base64," in html_a

@@ -533,9 +533,10 @@ def filter_kernel(
                 gup = -gravity_enu_mps2(gravity_model, state[0], state[2])[2]
                 for r in range(3):
                     y[r] = fsum[r] / span - L[r, 2] * gup
-                    # L [g x] with g = (0, 0, gup): columns (-gup L[:, 1], gup L[:, 0], 0)
-                    Hm[r, 6] = -gup * L[r, 1]
-                    Hm[r, 7] = gup * L[r, 0]
+                    # L [g x] with g = (0, 0, gup): [g x] e_E = (0, gup, 0) and [g x] e_N =
+                    # (-gup, 0, 0), so the columns are (gup L[:, 1], -gup L[:, 0], 0)
+                    Hm[r, 6] = gup * L[r, 1]
+                    Hm[r, 7] = -gup * L[r, 0]
                     Hm[r, 12 + r] = -1.0
                     if i_ga >= 0:
                         Hm[r, i_ga + r] = -1.0

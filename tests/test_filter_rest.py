@@ -1,0 +1,193 @@
+"""The Kalman fine alignment and the rest after it, started from the manual's analytic
+alignment (eqs. 3.1-3.3), not from the truth: the filter's tilt sigma against the alignment's
+closed form "level error = accelerometer bias / g" (docs/studies/alignment.md), and a Monte
+Carlo of the tactical model's matched part (tests/filter_mc.py's ERRORS) at rest: the averaged
+NEES of the attitude inside its chi^2 95 % band (Bar-Shalom et al. 2001, section 5.4), those of
+position and velocity not above theirs. A filter told a ten times better accelerometer fails
+the same check.
+
+At rest the levelling and zero-velocity updates see the tilt and the accelerometer bias only
+as g x phi - C db_a (docs/filter.md, "Fine alignment"): the covariance must keep the two
+correlated, and the tilt sigma must stay b/g however long the aircraft stands. A levelling
+update with the wrong sign of its tilt columns made the zero-velocity updates after the
+alignment "see" the tilt apart from the bias: sigma 0.4' against errors of 3' (this test's
+first version failed there)."""
+
+import json
+import math
+import shutil
+
+import numpy as np
+import pandas as pd
+import pytest
+from filter_mc import ERRORS, errors_of
+from flights import flown
+from synth import helmert_g, stationary
+
+from ins_sim.analysis.consistency import averaged_band, nees, share_inside
+from ins_sim.app import corrupt as corrupt_app
+from ins_sim.app import gnss as gnss_app
+from ins_sim.files.tables import NAV_COLUMNS
+from ins_sim.nav.aided import START_SIGMA_M, FilterSettings, GnssNoise, navigate_aided
+from ins_sim.nav.attitude import attitude_angles
+from ins_sim.nav.config import NavigatorConfig
+from ins_sim.nav.earth import radii_m
+from ins_sim.nav.start import StartPoint
+from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping, errors_to_mapping
+from ins_sim.sensors.gnss import GnssSettings
+from ins_sim.sensors.presets import PRESETS
+
+pytestmark = pytest.mark.xdist_group("filter")
+"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
+
+LAT_DEG, LON_DEG, ALT_M = 55.7, 37.6, 150.0
+ANGLES_DEG = (-30.0, 0.45, 0.0)
+"""psi, theta, gamma of the stationary runs the CLI's tests use (conftest.make_run)."""
+ALIGN_S, REST_S = 180.0, 60.0
+N_RUNS = 40
+NOISE = GnssNoise(2.1, 3.6, 0.05)
+NO_FIXES = pd.DataFrame({c: np.zeros(0) for c in ("t_s", "lat_deg", "lon_deg", "alt_m")})
+BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9)}
+CONFIG = NavigatorConfig(method="precise", align_s=ALIGN_S)
+
+
+def _rest():
+    """(ideal log, truth frame) of the aircraft at rest over the alignment and REST_S."""
+    log, L = stationary(LAT_DEG, ALT_M, *ANGLES_DEG, ALIGN_S + REST_S)
+    psi, theta, gamma = (float(np.degrees(a[0])) for a in attitude_angles(L[None]))
+    n = len(log)
+    truth = pd.DataFrame({c: np.zeros(n) for c in NAV_COLUMNS})
+    truth["t_s"] = log.t_s
+    truth["lat_deg"], truth["lon_deg"], truth["alt_m"] = LAT_DEG, LON_DEG, ALT_M
+    truth["psi_deg"], truth["theta_deg"], truth["gamma_deg"] = psi, theta, gamma
+    return log, truth
+
+
+def _start(rng):
+    """The start point given to the filter: the truth's, off by the filter's own prior of
+    START_SIGMA_M per axis (a surveyed point), so that the position's NEES can be checked."""
+    d = rng.normal(0.0, START_SIGMA_M, 3)
+    lat = math.radians(LAT_DEG)
+    r_east, r_north = radii_m(lat)
+    return StartPoint(
+        LAT_DEG + math.degrees(d[1] / (r_north + ALT_M)),
+        LON_DEG + math.degrees(d[0] / ((r_east + ALT_M) * math.cos(lat))),
+        ALT_M + d[2],
+    )
+
+
+def _monte_carlo(told):
+    """Errors (N, K, 9) and covariances (N, K, 9, 9) at the grid points after the alignment,
+    the logs drawn from ERRORS (seeds 3000 + k), the filter told ``told``."""
+    log, truth = _rest()
+    settings = FilterSettings(told, NOISE)
+    errors, covariances = [], []
+    for k in range(N_RUNS):
+        bad = corrupt_log(log, ERRORS, 3000 + k)
+        result = navigate_aided(
+            bad, _start(np.random.default_rng(4000 + k)), CONFIG, NO_FIXES, settings
+        )
+        t_grid = result.sigma["t_s"].to_numpy()
+        after = t_grid > ALIGN_S + 1e-6
+        frame = result.navigation.frame
+        rows = np.searchsorted(frame["t_s"].to_numpy(), t_grid[after] - 1e-6)
+        truth_rows = np.searchsorted(truth["t_s"].to_numpy(), t_grid[after] - 1e-6)
+        errors.append(
+            errors_of(
+                frame.iloc[rows].reset_index(drop=True),
+                truth.iloc[truth_rows].reset_index(drop=True),
+            )
+        )
+        covariances.append(result.covariance[after])
+    return np.stack(errors), np.stack(covariances)
+
+
+@pytest.fixture(scope="module")
+def matched():
+    return _monte_carlo(ERRORS)
+
+
+def test_the_tilt_sigma_stays_the_accelerometer_bias_over_g():
+    """After the alignment and through a minute at rest the filter's pitch and roll sigma is
+    the closed form b/g (docs/studies/alignment.md), b the accelerometer bias's sigma (the
+    random constant and the Gauss-Markov part of ERRORS); the zero-rate update's own
+    levelling (u sin phi phi_E against a 1.1 deg/h gyro bias) adds under 0.1 %."""
+    log, _ = _rest()
+    result = navigate_aided(
+        corrupt_log(log, ERRORS, 7),
+        StartPoint(LAT_DEG, LON_DEG, ALT_M),
+        CONFIG,
+        NO_FIXES,
+        FilterSettings(ERRORS, NOISE),
+    )
+    b = math.hypot(ERRORS.accel_turn_on_bias_mps2[0], ERRORS.accel_bias_instability_mps2[0])
+    closed_arcmin = math.degrees(b / helmert_g(math.radians(LAT_DEG), ALT_M)) * 60.0
+    sigma = result.sigma[result.sigma["t_s"] >= ALIGN_S - 1e-6]
+    assert len(sigma) > REST_S / 2
+    for column in ("sigma_theta_arcmin", "sigma_gamma_arcmin"):
+        assert sigma[column].to_numpy() == pytest.approx(closed_arcmin, rel=0.05), column
+
+
+def _averaged_nees(mc, name):
+    errors, covariances = mc
+    block = BLOCKS[name]
+    return nees(errors[:, :, block], covariances[:, :, block, block]).mean(axis=0)
+
+
+def test_the_averaged_attitude_nees_at_rest_inside_its_band(matched):
+    assert share_inside(_averaged_nees(matched, "attitude"), averaged_band(N_RUNS, 3)) >= 0.9
+
+
+@pytest.mark.parametrize("name", ["position", "velocity"])
+def test_the_position_and_velocity_at_rest_not_overconfident(matched, name):
+    """Only the upper side of the band: the zero-velocity updates assume a parked aircraft's
+    sway of ZUPT_SIGMA_MPS (0.01 m/s), which this log, exactly at rest, does not have, so the
+    filter is conservative here (velocity NEES 0.5-1, position 1.5-2.4 against 3)."""
+    values = _averaged_nees(matched, name)
+    assert (values <= averaged_band(N_RUNS, 3)[1]).mean() >= 0.9, values
+
+
+def test_a_filter_told_a_better_accelerometer_fails_the_check():
+    """The check can fail: told accelerometer biases ten times smaller than the log's, the
+    filter's tilt sigma is a tenth of the errors' and the attitude's NEES leaves its band."""
+    mapping = errors_to_mapping(ERRORS)
+    for key in ("accel_turn_on_bias_mps2", "accel_bias_instability_mps2"):
+        mapping[key] = [0.1 * x for x in mapping[key]]
+    values = _averaged_nees(_monte_carlo(errors_from_mapping(mapping, "test")), "attitude")
+    assert share_inside(values, averaged_band(N_RUNS, 3)) < 0.1, values
+
+
+MATCHED_TACTICAL = {
+    k: v
+    for k, v in PRESETS["tactical"]["errors"].items()
+    if "scale_factor" not in k and "misalignment" not in k
+}
+"""The tactical preset without its scale factors and misalignments, which the filter does not
+carry (docs/filter.md, "Limits")."""
+
+
+@pytest.mark.slow
+@pytest.mark.xdist_group("takeoff")
+def test_the_takeoff_inside_3_sigma(tmp_path, run_cli):
+    """JSBSim's take-off (tests/flights.py), aligned at rest by the filter from the analytic
+    alignment, a matched tactical log, 1 Hz fixes with a 60 s outage and 2 % outliers of 50 m:
+    every error of the filter and of the smoother lies inside its 3 sigma at least 95 % of the
+    time (a consistent filter: 99.7 %; before the levelling update's sign was right, the
+    filter's height 61 %, vertical velocity 5 % and roll 27 %, the smoother's roll 0 %)."""
+    _, flown_dir = flown("takeoff")
+    run = tmp_path / "takeoff"
+    run.mkdir()
+    for name in ("imu.txt", "truth.csv", "run.json"):
+        shutil.copy(flown_dir / name, run / name)
+    corrupt_app.run(run, errors=errors_from_mapping(MATCHED_TACTICAL, "test"), seed=1, name="tm")
+    settings = GnssSettings(outages=((250.0, 60.0),), outlier_rate=0.02, outlier_m=50.0)
+    gnss_app.write_gnss(run, settings, seed=4)
+    status, _, err = run_cli(
+        "navigate", run, "--imu", "imu-tm.txt", "--gnss", "gnss", "--smooth", "--no-report"
+    )
+    assert status == 0, err
+    summary = json.loads((run / "summary.json").read_text())["aided"]
+    for key in ("inside_3sigma", "smoothed_inside_3sigma"):
+        shares = summary[key]
+        assert len(shares) == 9
+        assert min(shares.values()) >= 0.95, (key, shares)

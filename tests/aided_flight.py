@@ -44,16 +44,41 @@ def _design(t):
     return rate
 
 
+RAMP_S = 40.0
+"""rest_then_flight's run-up from rest to SPEED_MPS, a raised cosine in speed, s."""
+
+
 @functools.lru_cache(maxsize=4)
 def flight(duration_s, rate_hz=RATE_HZ):
     """(ideal ImuLog, truth DataFrame of NAV_COLUMNS) of the designed flight."""
     n = int(round(duration_s * rate_hz))
-    h = 1.0 / rate_hz
-    fine = np.arange(2 * n + 1) * (0.5 * h)
+    fine = np.arange(2 * n + 1) * (0.5 * (1.0 / rate_hz))
     rate = _design(fine)
-    heading = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * 0.5 * h)])
     speed = SPEED_MPS + 5.0 * np.sin(2 * np.pi * fine / 300.0)
     d_speed = 5.0 * 2 * np.pi / 300.0 * np.cos(2 * np.pi * fine / 300.0)
+    return _log_and_truth(n, rate_hz, rate, speed, d_speed, SPEED_MPS)
+
+
+@functools.lru_cache(maxsize=4)
+def rest_then_flight(rest_s, duration_s, rate_hz=RATE_HZ):
+    """(ideal ImuLog, truth) of the aircraft at rest heading North for rest_s, then running
+    up to SPEED_MPS over RAMP_S and flying the S-turns (their pattern started at the run-up's
+    end), duration_s in all."""
+    n = int(round(duration_s * rate_hz))
+    fine = np.arange(2 * n + 1) * (0.5 * (1.0 / rate_hz))
+    x = np.clip((fine - rest_s) / RAMP_S, 0.0, 1.0)
+    speed = SPEED_MPS * 0.5 * (1.0 - np.cos(np.pi * x))
+    inside = (fine > rest_s) & (fine < rest_s + RAMP_S)
+    d_speed = np.where(inside, SPEED_MPS * 0.5 * np.pi / RAMP_S * np.sin(np.pi * x), 0.0)
+    rate = np.where(fine >= rest_s + RAMP_S, _design(fine - rest_s - RAMP_S), 0.0)
+    return _log_and_truth(n, rate_hz, rate, speed, d_speed, 0.0)
+
+
+def _log_and_truth(n, rate_hz, rate, speed, d_speed, v0_mps):
+    """The ideal log and its truth from the heading rate, speed and its rate on the half-step
+    grid (2 n + 1 points), the flight starting North at v0_mps."""
+    h = 1.0 / rate_hz
+    heading = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * 0.5 * h)])
     mid = slice(1, 2 * n, 2)
     a, a_dot, V, V_dot = heading[mid], rate[mid], speed[mid], d_speed[mid]
     v = np.stack([V * np.sin(a), V * np.cos(a), 0 * a], -1)
@@ -95,7 +120,7 @@ def flight(duration_s, rate_hz=RATE_HZ):
         math.radians(LON_DEG),
         ALT_M,
         0,
-        v0_enu_mps=(0.0, SPEED_MPS, 0.0),
+        v0_enu_mps=(0.0, v0_mps, 0.0),
     )
     table = np.column_stack([t_s, states])
     for angles in (slice(1, 3), slice(7, 10)):

@@ -4,7 +4,10 @@ closed form "level error = accelerometer bias / g" (docs/studies/alignment.md), 
 Carlo of the tactical model's matched part (tests/filter_mc.py's ERRORS) at rest: the averaged
 NEES of the attitude inside its chi^2 95 % band (Bar-Shalom et al. 2001, section 5.4), those of
 position and velocity not above theirs. A filter told a ten times better accelerometer fails
-the same check.
+the same check. Then the same start before a flight (tests/aided_flight.py's
+rest_then_flight: a run-up and S-turns with 1 Hz fixes): position and velocity NEES in their
+bands, the attitude's not yet while the heading converges from the alignment's 7.5 deg (a
+strict xfail recording the figure); and JSBSim's take-off inside its 3 sigma (slow).
 
 At rest the levelling and zero-velocity updates see the tilt and the accelerometer bias only
 as g x phi - C db_a (docs/filter.md, "Fine alignment"): the covariance must keep the two
@@ -20,6 +23,10 @@ import shutil
 import numpy as np
 import pandas as pd
 import pytest
+from aided_flight import ALT_M as FLIGHT_ALT_M
+from aided_flight import LAT_DEG as FLIGHT_LAT_DEG
+from aided_flight import LON_DEG as FLIGHT_LON_DEG
+from aided_flight import rest_then_flight
 from filter_mc import ERRORS, errors_of
 from flights import flown
 from synth import helmert_g, stationary
@@ -28,6 +35,7 @@ from ins_sim.analysis.consistency import averaged_band, nees, share_inside
 from ins_sim.app import corrupt as corrupt_app
 from ins_sim.app import gnss as gnss_app
 from ins_sim.files.tables import NAV_COLUMNS
+from ins_sim.flight.gnss import simulate
 from ins_sim.nav.aided import START_SIGMA_M, FilterSettings, GnssNoise, navigate_aided
 from ins_sim.nav.attitude import attitude_angles
 from ins_sim.nav.config import NavigatorConfig
@@ -63,17 +71,30 @@ def _rest():
     return log, truth
 
 
-def _start(rng):
+def _start(rng, lat_deg=LAT_DEG, lon_deg=LON_DEG, alt_m=ALT_M):
     """The start point given to the filter: the truth's, off by the filter's own prior of
     START_SIGMA_M per axis (a surveyed point), so that the position's NEES can be checked."""
     d = rng.normal(0.0, START_SIGMA_M, 3)
-    lat = math.radians(LAT_DEG)
+    lat = math.radians(lat_deg)
     r_east, r_north = radii_m(lat)
     return StartPoint(
-        LAT_DEG + math.degrees(d[1] / (r_north + ALT_M)),
-        LON_DEG + math.degrees(d[0] / ((r_east + ALT_M) * math.cos(lat))),
-        ALT_M + d[2],
+        lat_deg + math.degrees(d[1] / (r_north + alt_m)),
+        lon_deg + math.degrees(d[0] / ((r_east + alt_m) * math.cos(lat))),
+        alt_m + d[2],
     )
+
+
+def _after_alignment(result, truth):
+    """(errors (K, 9), covariances (K, 9, 9)) at the grid points after the alignment."""
+    t_grid = result.sigma["t_s"].to_numpy()
+    after = t_grid > ALIGN_S + 1e-6
+    frame = result.navigation.frame
+    rows = np.searchsorted(frame["t_s"].to_numpy(), t_grid[after] - 1e-6)
+    truth_rows = np.searchsorted(truth["t_s"].to_numpy(), t_grid[after] - 1e-6)
+    errors = errors_of(
+        frame.iloc[rows].reset_index(drop=True), truth.iloc[truth_rows].reset_index(drop=True)
+    )
+    return errors, result.covariance[after]
 
 
 def _monte_carlo(told):
@@ -84,21 +105,10 @@ def _monte_carlo(told):
     errors, covariances = [], []
     for k in range(N_RUNS):
         bad = corrupt_log(log, ERRORS, 3000 + k)
-        result = navigate_aided(
-            bad, _start(np.random.default_rng(4000 + k)), CONFIG, NO_FIXES, settings
-        )
-        t_grid = result.sigma["t_s"].to_numpy()
-        after = t_grid > ALIGN_S + 1e-6
-        frame = result.navigation.frame
-        rows = np.searchsorted(frame["t_s"].to_numpy(), t_grid[after] - 1e-6)
-        truth_rows = np.searchsorted(truth["t_s"].to_numpy(), t_grid[after] - 1e-6)
-        errors.append(
-            errors_of(
-                frame.iloc[rows].reset_index(drop=True),
-                truth.iloc[truth_rows].reset_index(drop=True),
-            )
-        )
-        covariances.append(result.covariance[after])
+        start = _start(np.random.default_rng(4000 + k))
+        e, P = _after_alignment(navigate_aided(bad, start, CONFIG, NO_FIXES, settings), truth)
+        errors.append(e)
+        covariances.append(P)
     return np.stack(errors), np.stack(covariances)
 
 
@@ -191,3 +201,47 @@ def test_the_takeoff_inside_3_sigma(tmp_path, run_cli):
         shares = summary[key]
         assert len(shares) == 9
         assert min(shares.values()) >= 0.95, (key, shares)
+
+
+FLIGHT_S = 360.0
+FLIGHT_RUNS = 60
+FLIGHT_NOISE = GnssNoise(2.1, 3.6, 0.05, lever_arm_m=(0.5, 2.0, 1.0), latency_s=0.05)
+
+
+@pytest.fixture(scope="module")
+def flight_mc():
+    """60 runs of tests/aided_flight.py's rest_then_flight (180 s at rest, a 40 s run-up to
+    60 m/s, S-turns) with ERRORS and 1 Hz fixes, the filter aligned from the analytic
+    alignment: errors and covariances after the alignment."""
+    log, truth = rest_then_flight(ALIGN_S, FLIGHT_S)
+    gnss = GnssSettings(lever_arm_m=FLIGHT_NOISE.lever_arm_m, latency_s=FLIGHT_NOISE.latency_s)
+    settings = FilterSettings(ERRORS, FLIGHT_NOISE)
+    errors, covariances = [], []
+    for k in range(FLIGHT_RUNS):
+        bad = corrupt_log(log, ERRORS, 1000 + k)
+        fixes = simulate(truth, log, gnss, 2000 + k)
+        start = _start(
+            np.random.default_rng(4000 + k), FLIGHT_LAT_DEG, FLIGHT_LON_DEG, FLIGHT_ALT_M
+        )
+        e, P = _after_alignment(navigate_aided(bad, start, CONFIG, fixes, settings), truth)
+        errors.append(e)
+        covariances.append(P)
+    return np.stack(errors), np.stack(covariances)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["position", "velocity"])
+def test_the_flight_from_the_alignment_position_and_velocity_nees_in_band(flight_mc, name):
+    values = _averaged_nees(flight_mc, name)
+    assert share_inside(values, averaged_band(FLIGHT_RUNS, 3)) >= 0.9, values
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="the heading's convergence from the fine alignment's 7.5 deg sigma in the run-up: "
+    "the attitude NEES peaks at 4.6 against the band's 3.65 (docs/filter.md, 'Limits')",
+)
+def test_the_flight_from_the_alignment_attitude_nees_in_band(flight_mc):
+    values = _averaged_nees(flight_mc, "attitude")
+    assert share_inside(values, averaged_band(FLIGHT_RUNS, 3)) >= 0.9, values

@@ -207,6 +207,32 @@ def _feedback(x, state, a_z, a_x, L, bias, rot, tmp):
 
 
 @njit(cache=True)
+def _reset_covariance(P, x, work):
+    """P = J P J^T with J the identity but for J_phi = E + [phi_hat x]/2: after the attitude
+    estimate phi_hat is fed back, the new attitude error is e + phi_hat x e / 2 to first order
+    in the remaining error e (exp([(phi_hat + e) x]) exp(-[phi_hat x]), Baker-Campbell-
+    Hausdorff; docs/filter.md, "Feedback")."""
+    nx = P.shape[0]
+    h0, h1, h2 = 0.5 * x[6], 0.5 * x[7], 0.5 * x[8]
+    # rows: work = J P
+    for j in range(nx):
+        a0, a1, a2 = P[6, j], P[7, j], P[8, j]
+        work[6, j] = a0 - h2 * a1 + h1 * a2
+        work[7, j] = a1 + h2 * a0 - h0 * a2
+        work[8, j] = a2 - h1 * a0 + h0 * a1
+    for j in range(nx):
+        P[6, j] = work[6, j]
+        P[7, j] = work[7, j]
+        P[8, j] = work[8, j]
+    # columns: P = (J P) J^T
+    for i in range(nx):
+        a0, a1, a2 = P[i, 6], P[i, 7], P[i, 8]
+        P[i, 6] = a0 - h2 * a1 + h1 * a2
+        P[i, 7] = a1 + h2 * a0 - h0 * a2
+        P[i, 8] = a2 - h1 * a0 + h0 * a1
+
+
+@njit(cache=True)
 def _measure(P, H, R, y, gate, xhat, dx, work, white):
     """An update with innovation y - H xhat (_update); its estimate is added to xhat."""
     nx = P.shape[0]
@@ -692,6 +718,7 @@ def filter_kernel(
                 n_upd += 1
             # the estimate fed back after the point's updates (after the alignment's end)
             if feedback_on:
+                _reset_covariance(P, xhat, work)
                 _feedback(xhat, state, a_z, a_x, L, bias, rot, tmp)
                 for k in range(nx):
                     xsum[k] += xhat[k]

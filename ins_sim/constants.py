@@ -50,6 +50,8 @@ MG_MPS2 = STANDARD_GRAVITY_MPS2 * 1e-3  # one milli-g
 
 # The practicum's IMU log (manual section 4.2).
 IMU_RATE_HZ = 100.0
+MAX_FLIGHT_S = 1e6
+"""Longest flight or stationary log one may ask for, s (11.6 days)."""
 
 # The baro-aided vertical channel (the navigator's vertical modes baro2 and baro3).
 BARO_LOOP_TIME_S = 100.0

@@ -9,6 +9,7 @@ flags instead (``--align-s``, ``--baro-bias-m``, ``--runs``): ins_sim.cli sets t
 
 import contextlib
 import contextvars
+import unicodedata
 
 MAX_PROBLEM_CHARS = 400
 """A message is one line of at most this many characters (a library's error text is cut)."""
@@ -49,8 +50,35 @@ class Parameter:
         return f"Parameter({self.name!r})"
 
 
+JOINERS = frozenset("\u200c\u200d")
+"""Zero-width non-joiner and joiner: format characters that Persian, Hindi and other scripts
+write inside words; harmless on a terminal, so never escaped."""
+CONTROL_CATEGORIES = frozenset(("Cc", "Cf", "Cs", "Co", "Zl", "Zp"))
+"""Unicode categories of characters that act rather than show: controls (the terminal's
+escape sequences), format characters (the bidirectional overrides), surrogates (an undecodable
+byte of a file name), private use, line and paragraph separators."""
+
+
+def is_control(char):
+    """True for a character of CONTROL_CATEGORIES other than the JOINERS."""
+    return char not in JOINERS and unicodedata.category(char) in CONTROL_CATEGORIES
+
+
+def printable(text):
+    """``text`` with every control character (is_control) written as its escape (ESC as
+    ``\\x1b``, a right-to-left override as ``\\u202e``): a name or path shown on a terminal
+    cannot act on it."""
+    text = str(text)
+    if not any(is_control(c) for c in text):
+        return text
+    return "".join(
+        c.encode("unicode_escape", "backslashreplace").decode() if is_control(c) else c
+        for c in text
+    )
+
+
 def _one_line(text):
-    return " ".join(str(text).split())
+    return printable(" ".join(str(text).split()))
 
 
 class InputError(ValueError):

@@ -12,6 +12,7 @@ import student
 
 from ins_sim import cli
 from ins_sim.files import imu_log, tables
+from ins_sim.files.outputs import MANIFEST
 from ins_sim.flight.stationary import write_stationary_run
 from ins_sim.practicum import classroom
 from ins_sim.practicum.handout import HANDOUT_FILES
@@ -105,7 +106,7 @@ def test_a_folder_of_three_submissions_grades_into_the_right_table(made, tmp_pat
     printed = next(line for line in out.splitlines() if line.startswith(ROSTER[1]))
     assert "FAIL" in printed and "horizontal_from_reference" in printed.split()
     assert f"{ROSTER[2]} (v03): {bad}:8: " in out and "not on the roster: someone-else.txt" in out
-    assert sorted(p.name for p in (made / "grades").iterdir()) == [
+    assert sorted(p.name for p in (made / "grades").iterdir() if p.name != MANIFEST) == [
         "class-grades.csv",
         "class-grades.html",
         "v01",

@@ -16,6 +16,7 @@ from flights import flown
 
 from ins_sim import api, cli
 from ins_sim.files import runs, tables
+from ins_sim.files.outputs import MANIFEST
 from ins_sim.practicum import grade, handout
 from ins_sim.practicum.criteria import CRITERIA, load_criteria
 from ins_sim.practicum.trajectory import read_trajectory
@@ -167,7 +168,9 @@ def test_a_handout_holds_the_log_and_nothing_of_the_flight(tmp_path):
     run_dir, _, _, _ = takeoff()
     out = tmp_path / "handout"
     assert cli.main(["handout", str(run_dir), "--out", str(out), "--imu", "tactical"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == sorted(handout.HANDOUT_FILES)
+    shown = sorted(p.name for p in out.iterdir() if p.name != MANIFEST)
+    assert shown == sorted(handout.HANDOUT_FILES)
+    assert sorted(json.loads((out / MANIFEST).read_text())["files"]) == shown
     assert (out / "imu.txt").read_bytes() == (run_dir / "imu-tactical.txt").read_bytes()
     truth = tables.read_csv(run_dir / "truth.csv")
     end = truth.iloc[-1]

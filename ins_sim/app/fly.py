@@ -11,11 +11,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ins_sim.app.outcome import Outcome, Status
+from ins_sim.constants import MAX_FLIGHT_S
 from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks, packaged, runs
-
-MAX_FLIGHT_S = 1e6
-"""Longest flight or stationary log one may ask for, s (11.6 days)."""
 
 
 @dataclass(frozen=True)

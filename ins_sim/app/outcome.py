@@ -36,3 +36,17 @@ class Outcome:
 def wrote_line(written):
     """The line that lists the files a command wrote."""
     return f"wrote {', '.join(str(p) for p in written)}"
+
+
+KEPT_SHOWN = 6
+"""Entries a kept_lines names before "and N more"."""
+
+
+def kept_lines(folder, kept):
+    """The line, if any, that says what of an output folder a command kept because it did not
+    write it (files.outputs: a folder's other files are kept)."""
+    if not kept:
+        return []
+    shown = ", ".join(kept[:KEPT_SHOWN])
+    more = f" and {len(kept) - KEPT_SHOWN} more" if len(kept) > KEPT_SHOWN else ""
+    return [f"kept what {folder} holds besides: {shown}{more}"]

@@ -1,8 +1,8 @@
 """``stationary``: the ideal log of an aircraft at rest, from the formulas (flight.stationary),
 written as a run directory."""
 
-from ins_sim.app.fly import MAX_FLIGHT_S
 from ins_sim.app.outcome import Outcome
+from ins_sim.constants import MAX_FLIGHT_S
 from ins_sim.exceptions import InputError, Parameter
 from ins_sim.files import checks
 from ins_sim.nav.start import ALIGN_LIMITS_S, START_LIMITS

@@ -41,6 +41,9 @@ def configure(p):
         help="for a scenario: stop this many seconds of flight after the alignment, s",
     )
     p.add_argument(flag("out"), type=Path, required=True, help="class folder to write")
+    from ins_sim.cli.options import add_force
+
+    add_force(p, "the class's files")
 
 
 def run(args):
@@ -55,4 +58,5 @@ def run(args):
         seed=args.seed,
         heading_step_deg=args.heading_step_deg,
         duration_s=args.duration_s,
+        force=args.force,
     )

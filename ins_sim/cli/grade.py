@@ -36,9 +36,19 @@ def configure(p):
         help="folder to write (default: STEM-grade beside the trajectory; grades/ in the class "
         "folder)",
     )
+    from ins_sim.cli.options import add_force
+
+    add_force(p, "the grades")
 
 
 def run(args):
     from ins_sim.app import grade
 
-    return grade.run(args.first, args.second, imu=args.imu, criteria=args.criteria, out=args.out)
+    return grade.run(
+        args.first,
+        args.second,
+        imu=args.imu,
+        criteria=args.criteria,
+        out=args.out,
+        force=args.force,
+    )

@@ -18,9 +18,12 @@ def configure(p):
         metavar="NAME",
         help="hand out imu-NAME.txt (a log with sensor errors) as imu.txt (default: imu.txt)",
     )
+    from ins_sim.cli.options import add_force
+
+    add_force(p, "the hand-out's files")
 
 
 def run(args):
     from ins_sim.app import handout
 
-    return handout.run(args.run_dir, out=args.out, imu=args.imu)
+    return handout.run(args.run_dir, out=args.out, imu=args.imu, force=args.force)

@@ -124,3 +124,13 @@ def add_log_scale(p):
         help=f"error axes on a log scale ({flag('no_log')}: linear; default: log where the "
         "results' largest errors differ by more than 100 times)",
     )
+
+
+def add_force(p, what):
+    """--force: replace files the command did not write where its own go (files.outputs)."""
+    p.add_argument(
+        flag("force"),
+        action="store_true",
+        help=f"replace files of someone else's in the folder where {what} go (without it the "
+        "command refuses and names them; other files are always kept)",
+    )

@@ -12,12 +12,13 @@ more than its share of time and memory, and every refusal names the file and the
 
 import ctypes
 import ctypes.util
+import math
 import re
-from pathlib import Path
 
 import numpy as np
 
 from ins_sim.exceptions import InputError
+from ins_sim.files.intake import regular
 
 MAX_LINE_BYTES = 512
 """Longest line of a text table: a log line is about 100 bytes, a truth line about 200."""
@@ -62,8 +63,9 @@ def open_error(path, exc):
 
 def check_lines(path, max_line_bytes=MAX_LINE_BYTES):
     """Scan a text file for a line longer than ``max_line_bytes`` or a NUL byte; InputError
-    naming the line. Returns the number of lines."""
-    path = Path(path)
+    naming the line; anything but a regular file is refused first (intake.regular). Returns
+    the number of lines."""
+    path = regular(path)
     line, since_newline = 1, 0
     try:
         with open(path, "rb") as f:
@@ -96,8 +98,9 @@ def too_long(max_line_bytes):
 
 
 def read_settings_text(path, max_bytes=MAX_SETTINGS_BYTES):
-    """The text of a settings file (UTF-8, a leading BOM dropped), at most ``max_bytes``."""
-    path = Path(path)
+    """The text of a settings file (UTF-8, a leading BOM dropped), at most ``max_bytes``; a
+    regular file only (intake.regular)."""
+    path = regular(path)
     try:
         with open(path, "rb") as f:
             data = f.read(max_bytes + 1)
@@ -125,13 +128,17 @@ def is_number(field):
 
 def check_number(field, where, column):
     """The float of an ASCII decimal ``field``; InputError naming ``where`` (file:line) and
-    the column for anything else, non-finite values included."""
+    the column for anything else, non-finite values included (``1e999`` is a decimal whose
+    float is infinite)."""
+    shown = field if len(field) <= 40 else field[:37] + "..."
     if NOT_FINITE.match(field):
-        raise InputError(where, f"column {column} is not finite: {field!r}")
+        raise InputError(where, f"column {column} is not finite: {shown!r}")
     if not NUMBER.match(field):
-        shown = field if len(field) <= 40 else field[:37] + "..."
         raise InputError(where, f"column {column} is not a number: {shown!r}")
-    return float(field)
+    value = float(field)
+    if not math.isfinite(value):
+        raise InputError(where, f"column {column} is beyond the floating-point numbers: {shown!r}")
+    return value
 
 
 def _libc_trim():

@@ -12,7 +12,7 @@ import numpy as np
 
 from ins_sim.constants import IMU_RATE_HZ
 from ins_sim.exceptions import InputError, Parameter, named
-from ins_sim.files import atomic, checks, imu_log, tables
+from ins_sim.files import atomic, checks, imu_log, run_json, tables
 from ins_sim.files.bounded import open_error
 from ins_sim.version import __version__
 
@@ -194,9 +194,12 @@ def increments_in(settings):
 
 
 def read_settings(run_dir):
-    """run.json of a run directory, {} when there is none."""
+    """run.json of a run directory, its keys' types checked (run_json.check_settings); {}
+    when there is none."""
     path = Path(run_dir) / SETTINGS_NAME
-    return tables.read_json(path) if path.exists() else {}
+    if not path.exists() and not path.is_symlink():
+        return {}
+    return run_json.check_settings(tables.read_json(path), path)
 
 
 def versions(**more):

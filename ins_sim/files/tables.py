@@ -16,6 +16,7 @@ import pandas as pd
 from ins_sim.exceptions import InputError
 from ins_sim.files import atomic, checks
 from ins_sim.files.bounded import (
+    NUMBER,
     check_lines,
     give_back_memory,
     line_of_row,
@@ -23,6 +24,7 @@ from ins_sim.files.bounded import (
     read_settings_text,
 )
 from ins_sim.files.fixed_point import format_table
+from ins_sim.files.intake import load_json
 
 NAV_COLUMNS = (
     "t_s",
@@ -242,6 +244,27 @@ def read_csv(path, required=NAV_COLUMNS, extra=None):
     return frame
 
 
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+"""What makes a spreadsheet take a cell for a formula (OWASP, "CSV Injection")."""
+NEUTRALISER = "'"
+
+
+def spreadsheet_cell(value):
+    """The text of a CSV cell that a spreadsheet shows as text: a cell beginning with one of
+    FORMULA_STARTS gets a leading single quote (OWASP's rule), and so does one beginning with a
+    quote, so that from_spreadsheet_cell undoes it exactly. A number, or a text that is one
+    (``-1.5``, bounded.NUMBER), stays as it is: it can only be a number."""
+    text = str(value)
+    if NUMBER.match(text) or not text.startswith((*FORMULA_STARTS, NEUTRALISER)):
+        return text
+    return NEUTRALISER + text
+
+
+def from_spreadsheet_cell(text):
+    """The value spreadsheet_cell wrote as ``text``."""
+    return text[1:] if text.startswith(NEUTRALISER) else text
+
+
 def json_bytes(settings):
     """A settings dict as indented UTF-8 JSON, strict (no NaN or infinity)."""
     return (json.dumps(settings, indent=2, ensure_ascii=False, allow_nan=False) + "\n").encode(
@@ -254,28 +277,12 @@ def write_json(path, settings):
     atomic.write_bytes(path, json_bytes(settings))
 
 
-def _no_duplicates(pairs):
-    keys = [k for k, _ in pairs]
-    for k in keys:
-        if keys.count(k) > 1:
-            raise ValueError(f"key {k!r} is given twice")
-    return dict(pairs)
-
-
-def _no_constant(name):
-    raise ValueError(f"{name} is not a JSON number")
-
-
 def read_json(path):
     """Read ``run.json`` (or summary.json); InputError naming the file if it is larger than
-    bounded.MAX_SETTINGS_BYTES, not strict JSON (NaN and Infinity are not JSON, and no key may
-    be given twice) or not an object."""
+    bounded.MAX_SETTINGS_BYTES, not strict JSON (intake.load_json: no NaN or Infinity, no key
+    given twice, nesting and numbers within bounds) or not an object."""
     path = Path(path)
-    text = read_settings_text(path)
-    try:
-        settings = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
-    except ValueError as exc:
-        raise InputError(path, f"not valid JSON ({exc})") from None
+    settings = load_json(read_settings_text(path), path)
     if not isinstance(settings, dict):
         raise InputError(path, "expected a JSON object of run settings")
     return settings

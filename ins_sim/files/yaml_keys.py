@@ -14,6 +14,7 @@ import yaml
 from ins_sim.exceptions import InputError
 from ins_sim.files import checks
 from ins_sim.files.bounded import read_settings_text
+from ins_sim.files.intake import MAX_DEPTH, MAX_NUMBER_CHARS
 
 _MISSING = object()
 UNIT_SUFFIXES = tuple(
@@ -25,13 +26,43 @@ UNIT_SUFFIXES = tuple(
 
 class StrictLoader(yaml.SafeLoader):
     """YAML's safe loader that refuses aliases (``*name``, and so ``<<: *name`` merges, which
-    can expand a small file into gigabytes) and keys given twice in one mapping."""
+    can expand a small file into gigabytes), keys given twice in one mapping, nesting deeper
+    than intake.MAX_DEPTH (the composer recurses per level) and numbers longer than
+    intake.MAX_NUMBER_CHARS (Python takes an integer of thousands of digits slowly, then
+    refuses it with a ValueError that is no YAML error)."""
+
+    depth = 0
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             mark = self.peek_event().start_mark
             raise yaml.composer.ComposerError(None, None, "aliases (*name) are not allowed", mark)
-        return super().compose_node(parent, index)
+        if self.depth >= MAX_DEPTH:
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {MAX_DEPTH} levels", mark
+            )
+        self.depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
+
+    def _number(self, node, construct):
+        if len(node.value) > MAX_NUMBER_CHARS:
+            raise yaml.constructor.ConstructorError(
+                None,
+                None,
+                f"a number of {len(node.value)} characters (at most {MAX_NUMBER_CHARS})",
+                node.start_mark,
+            )
+        return construct(self, node)
+
+    def construct_yaml_int(self, node):
+        return self._number(node, yaml.SafeLoader.construct_yaml_int)
+
+    def construct_yaml_float(self, node):
+        return self._number(node, yaml.SafeLoader.construct_yaml_float)
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -47,6 +78,10 @@ class StrictLoader(yaml.SafeLoader):
                     None, None, f"key {checks.shown(key)} is given twice", key_node.start_mark
                 )
         return super().construct_mapping(node, deep)
+
+
+StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
+StrictLoader.add_constructor("tag:yaml.org,2002:float", StrictLoader.construct_yaml_float)
 
 
 def load_mapping(path):

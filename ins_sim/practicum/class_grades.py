@@ -18,11 +18,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ins_sim.exceptions import InputError
-from ins_sim.files import atomic, runs, tables
+from ins_sim.files import atomic, outputs, runs, tables
 from ins_sim.files.tables import time_keys
 from ins_sim.practicum import classroom, grade
 from ins_sim.practicum.criteria import load_criteria
-from ins_sim.practicum.handout import check_target
 from ins_sim.practicum.trajectory import read_trajectory
 from ins_sim.report import page, settings_tables, text
 
@@ -47,7 +46,9 @@ class Entry:
 
 
 def find_submissions(folder, rows):
-    """({variant: [paths]}, [paths not on the roster]) of the files of ``folder``."""
+    """({variant: [paths]}, [paths not on the roster]) of what ``folder`` holds, hidden names
+    aside: whatever bears a student's name is that student's submission, be it a file or not
+    (grading then says what it is instead: a folder, a FIFO, a link out of the folder)."""
     folder = Path(folder)
     if not folder.is_dir():
         raise InputError(folder, "no such folder of submissions")
@@ -57,7 +58,7 @@ def find_submissions(folder, rows):
             names[classroom.matching(name)] = row["variant"]
     found, unknown = {}, []
     for path in sorted(folder.iterdir()):
-        if path.name.startswith(".") or not path.is_file():
+        if path.name.startswith("."):
             continue
         variant = names.get(classroom.matching(path.stem)) or names.get(
             classroom.matching(path.name)
@@ -93,7 +94,7 @@ def _looks_like(last, own, ends, criteria):
     return None
 
 
-def grade_class(class_dir, submissions, criteria=None, out=None):
+def grade_class(class_dir, submissions, criteria=None, out=None, force=False):
     """Grade a folder of submissions against a class's key.
 
     Parameters
@@ -105,17 +106,21 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
     criteria : str, Path or None
         A criteria file (default: practicum.criteria.DEFAULT_PATH).
     out : str, Path or None
-        The folder to write (default: grades/ in the class folder).
+        The folder to write (default: grades/ in the class folder), by the rule of output
+        folders (files.outputs): other files there are kept, and an earlier grade that this
+        one differs from is replaced only with ``force``.
+    force : bool
+        Replace earlier grades, and files of someone else's where the grades go.
 
     Returns
     -------
-    (list of str, list of Path)
-        What ``grade`` prints (the class table and the notes) and the files written.
+    (list of str, list of Path, list of str)
+        What ``grade`` prints (the class table and the notes), the files written and the
+        entries of ``out`` kept.
     """
     key = classroom.load_class(class_dir)
     criteria = load_criteria(criteria)
     out = Path(out) if out is not None else key.folder / GRADES_DIR
-    check_target(out, is_grades_dir, "a folder of class grades")
     found, unknown = find_submissions(submissions, key.rows)
     entries, files, ends, lasts, truths = [], {}, {}, {}, {}
     for row in key.rows:
@@ -136,7 +141,8 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
             entry.result, entry.note = "not graded", "more than one file for this student"
             continue
         try:
-            result = grade.grade(variant_key, read_trajectory(paths[0]), criteria)
+            trajectory = read_trajectory(paths[0], within=submissions)
+            result = grade.grade(variant_key, trajectory, criteria)
         except InputError as exc:
             entry.result, entry.note = "not graded", str(exc)
             continue
@@ -156,17 +162,24 @@ def grade_class(class_dir, submissions, criteria=None, out=None):
     names = [c.name for c in criteria.items]
     files[Path(CLASS_FILES["csv"])] = table_csv(entries, names)
     files[Path(CLASS_FILES["html"])] = class_page(key, entries, names, criteria, unknown).encode()
-    check_target(out, is_grades_dir, "a folder of class grades")
-    with atomic.directory(out, replaceable=is_grades_dir) as tmp:
+    inputs = [p for paths in found.values() for p in paths]
+    with outputs.folder(
+        out, "grade", force=force, inputs=inputs, earlier=is_grades_dir, guarded=is_grade_file
+    ) as (tmp, written):
         atomic.write_files({tmp / name: data for name, data in files.items()})
     lines = class_lines(key, submissions, entries, criteria, unknown)
-    return lines, [out / CLASS_FILES["csv"], out / CLASS_FILES["html"]]
+    return lines, [out / CLASS_FILES["csv"], out / CLASS_FILES["html"]], written.kept
 
 
 def is_grades_dir(path):
-    """True for a folder new class grades may replace: earlier ones, or empty."""
-    path = Path(path)
-    return (path / CLASS_FILES["csv"]).is_file() or not any(path.iterdir())
+    """True for a folder of class grades written before manifests (files.outputs)."""
+    return (Path(path) / CLASS_FILES["csv"]).is_file()
+
+
+def is_grade_file(name):
+    """True for the files of a grade (relative POSIX paths): a student's grade.json and the
+    class's table, which an other grade replaces only when forced."""
+    return name == CLASS_FILES["csv"] or name.endswith("/" + grade.GRADE_FILES["json"])
 
 
 def value_cell(entry, name):
@@ -174,15 +187,15 @@ def value_cell(entry, name):
 
 
 def table_csv(entries, names):
-    """class-grades.csv: one row per student (csv quoting: names and notes may hold commas)."""
+    """class-grades.csv: one row per student (csv quoting: names and notes may hold commas; a
+    cell a spreadsheet would take for a formula is neutralised, tables.spreadsheet_cell)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["student", "variant", "file", "result", "failed", *names, "note"])
     for e in entries:
         values = [repr(e.values[n]) if e.values.get(n) is not None else "" for n in names]
-        writer.writerow(
-            [e.student, e.variant, e.file, e.result, " ".join(e.failed)] + values + [e.note]
-        )
+        cells = [e.student, e.variant, e.file, e.result, " ".join(e.failed), *values, e.note]
+        writer.writerow([tables.spreadsheet_cell(c) for c in cells])
     return buffer.getvalue().encode("utf-8")
 
 

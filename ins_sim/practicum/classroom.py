@@ -24,10 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ins_sim.exceptions import InputError, Parameter, named
-from ins_sim.files import atomic, checks, imu_log, runs, tables
+from ins_sim.constants import MAX_FLIGHT_S
+from ins_sim.exceptions import JOINERS, InputError, Parameter, is_control, named
+from ins_sim.files import atomic, checks, imu_log, outputs, runs, tables
 from ins_sim.files.bounded import check_lines, open_error, read_settings_text
-from ins_sim.practicum.handout import HANDOUT_FILES, check_target, handout_files
+from ins_sim.practicum.handout import HANDOUT_FILES, handout_files
 
 DEFAULT_PRESET = "tactical"
 """A tactical-grade IMU (sensors.presets): the variants' reference solutions part by hundreds
@@ -65,10 +66,29 @@ def variant_seed(seed, number):
     return int(np.random.SeedSequence([seed, number]).generate_state(1)[0])
 
 
+def name_problem(name):
+    """Why ``name`` (blanks collapsed) is no student's name, or None: a name holds a letter of
+    any script and no control or format character (exceptions.is_control), but for the
+    zero-width non-joiner and joiner inside a word (between two letters or marks, as Persian
+    and Indic scripts write them)."""
+    if not any(unicodedata.category(c).startswith("L") for c in name):
+        return "the name holds no letter"
+    for k, c in enumerate(name):
+        if c in JOINERS:
+            inside = 0 < k < len(name) - 1 and all(
+                unicodedata.category(x)[0] in "LM" for x in (name[k - 1], name[k + 1])
+            )
+            if not inside:
+                return f"the name holds a joiner ({c!r}) outside a word"
+        elif is_control(c):
+            return f"the name holds the control character {c!r}"
+    return None
+
+
 def read_roster(path):
     """Student names of a roster file: one name a line (UTF-8, any language), blank lines
-    skipped; InputError for a name given twice, too long, holding a control character or
-    named like a variant."""
+    skipped; InputError naming the line for a name given twice, too long, not a name
+    (name_problem) or named like a variant, and naming the file for more than MAX_STUDENTS."""
     path = Path(path)
     check_lines(path)
     names = []
@@ -79,38 +99,47 @@ def read_roster(path):
         where = f"{path}:{number}"
         if len(name) > MAX_STUDENT_NAME_CHARS:
             raise InputError(where, f"a name of more than {MAX_STUDENT_NAME_CHARS} characters")
-        if any(unicodedata.category(c).startswith("C") for c in name):
-            raise InputError(where, "the name holds a control character")
+        problem = name_problem(name)
+        if problem is not None:
+            raise InputError(where, problem)
         if VARIANT.fullmatch(name):
             raise InputError(where, f"{name!r} is how variants are named; give the student's name")
         if matching(name) in {matching(n) for n in names}:
             raise InputError(where, f"{name!r} is on the roster twice")
         names.append(name)
+        if len(names) > MAX_STUDENTS:
+            raise InputError(
+                where, f"name {len(names)}: a class has at most {MAX_STUDENTS} students"
+            )
     if not names:
         raise InputError(path, "holds no names (one student's name a line)")
     return names
 
 
 def student_names(students, roster):
-    """The class's names: the roster's, or student-01 ... student-NN."""
+    """The class's names: the roster's (read_roster, which bounds them), or student-01 ...
+    student-NN for ``students`` from 1 to MAX_STUDENTS."""
+    if students is not None and (
+        isinstance(students, bool)
+        or not isinstance(students, int)
+        or not 1 <= students <= MAX_STUDENTS
+    ):
+        raise InputError(
+            Parameter("students"), f"expected 1 to {MAX_STUDENTS} students, found {students!r}"
+        )
     if roster is not None:
         names = read_roster(roster)
         if students is not None and students != len(names):
             raise InputError(
                 roster, f"holds {len(names)} names, but {named('students')} asks for {students}"
             )
-    elif students is None:
+        return names
+    if students is None:
         raise InputError(
             "class",
             f"give the number of students ({named('students')} N) or a {named('roster')}",
         )
-    else:
-        names = [f"student-{k:02d}" for k in range(1, students + 1)]
-    if not 1 <= len(names) <= MAX_STUDENTS:
-        raise InputError(
-            Parameter("students"), f"expected 1 to {MAX_STUDENTS} students, found {len(names)}"
-        )
-    return names
+    return [f"student-{k:02d}" for k in range(1, students + 1)]
 
 
 def matching(text):
@@ -119,9 +148,8 @@ def matching(text):
 
 
 def is_class_dir(path):
-    """True for a folder a new class may replace: an earlier class, or empty."""
-    path = Path(path)
-    return (path / KEY_DIR / ROSTER_NAME).is_file() or not any(path.iterdir())
+    """True for a class folder written before manifests (files.outputs): its roster."""
+    return (Path(path) / KEY_DIR / ROSTER_NAME).is_file()
 
 
 def _flights(source, names, heading_step_deg, duration_s):
@@ -198,8 +226,11 @@ def make_class(
     seed=0,
     heading_step_deg=0.0,
     duration_s=None,
+    force=False,
 ):
-    """Make a class folder (module docstring), written whole or not at all.
+    """Make a class folder (module docstring), written whole or not at all, by the rule of
+    output folders (files.outputs: what else it holds, a teacher's submissions/ and grades/,
+    is kept).
 
     Parameters
     ----------
@@ -220,11 +251,13 @@ def make_class(
         For a scenario: variant NN starts at the scenario's heading + (NN - 1) x step.
     duration_s : float or None
         For a scenario: stop this many seconds after the alignment (flight.fly).
+    force : bool
+        Replace files of someone else's in ``out`` where the class's files go.
 
     Returns
     -------
-    list of str
-        What ``class`` prints: the roster as a table.
+    (list of str, list of str)
+        What ``class`` prints (the roster as a table), and the entries of ``out`` kept.
     """
     from ins_sim.sensors.error_model import errors_from_mapping
 
@@ -233,7 +266,13 @@ def make_class(
     errors = errors_from_mapping(
         {"preset": preset}, Parameter("preset"), label=lambda key: named("preset")
     )
-    check_target(out, is_class_dir, "a class folder")
+    heading_step_deg = checks.number(
+        heading_step_deg, Parameter("heading_step_deg"), None, "deg", -360.0, 360.0
+    )
+    if duration_s is not None:
+        duration_s = checks.number(
+            duration_s, Parameter("duration_s"), None, "s", 0.01, MAX_FLIGHT_S
+        )
     flights = _flights(source, names, heading_step_deg, duration_s)
     table = []
     for k, (student, (run, heading, _)) in enumerate(zip(names, flights), start=1):
@@ -259,7 +298,12 @@ def make_class(
         "duration_s": duration_s,
         "versions": runs.versions(),
     }
-    with atomic.directory(out, replaceable=is_class_dir) as tmp:
+    planned = _planned(table)
+    inputs = [Path(source) / n for n in runs.RUN_FILES] if isinstance(flights[0][2], Path) else []
+    inputs += [] if roster is None else [Path(roster)]
+    with outputs.folder(
+        out, "class", force=force, inputs=inputs, earlier=is_class_dir, planned=planned
+    ) as (tmp, written):
         key = tmp / KEY_DIR
         made = {}
         for row, (run, heading, how) in zip(table, flights):
@@ -289,17 +333,28 @@ def make_class(
     ]
     from ins_sim.report.text import text_table
 
-    return [f"a class of {len(names)} from {source}, sensor errors {preset}, seed {seed}:"] + (
-        text_table(header, rows, left_columns=4)
-    )
+    said = [f"a class of {len(names)} from {source}, sensor errors {preset}, seed {seed}:"]
+    return said + text_table(header, rows, left_columns=4), written.kept
+
+
+def _planned(table):
+    """The files a class of the roster rows ``table`` writes (relative paths, module
+    docstring), known before its flights are flown."""
+    names = ["README.txt", f"{KEY_DIR}/{ROSTER_NAME}", f"{KEY_DIR}/{CLASS_JSON}"]
+    for row in table:
+        folder = f"{KEY_DIR}/{row['run']}"
+        names += [f"{folder}/{n}" for n in (*runs.RUN_FILES, row["imu"])]
+        names += [f"{row['handout']}/{n}" for n in HANDOUT_FILES]
+    return sorted(set(names))
 
 
 def roster_bytes(table):
-    """roster.csv of the class's rows (csv quoting: names may hold commas)."""
+    """roster.csv of the class's rows (csv quoting: names may hold commas; a cell a
+    spreadsheet would take for a formula is neutralised, tables.spreadsheet_cell)."""
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=ROSTER_COLUMNS, lineterminator="\n")
     writer.writeheader()
-    writer.writerows(table)
+    writer.writerows({k: tables.spreadsheet_cell(v) for k, v in row.items()} for row in table)
     return buffer.getvalue().encode("utf-8")
 
 
@@ -325,6 +380,7 @@ def load_class(folder):
     for number, row in enumerate(reader, start=2):
         if None in row or any(v is None for v in row.values()):
             raise InputError(f"{path}:{number}", f"expected {len(ROSTER_COLUMNS)} columns")
+        row = {k: tables.from_spreadsheet_cell(v) for k, v in row.items()}
         checks.check_name(row["variant"], f"{path}:{number}", "variant")
         rows.append(row)
     if not rows:

@@ -239,7 +239,7 @@ def grade(key, trajectory, criteria):
     return Grade(passed, entries, document, trajectory, rows, errors, truth_rows)
 
 
-def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
+def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None, force=False):
     """Grade a trajectory file against a run and write grade.json and grade.html (the
     ``grade RUN TRAJECTORY`` command).
 
@@ -255,13 +255,18 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
         A criteria file (default: practicum.criteria.DEFAULT_PATH).
     out : str, Path or None
         The folder of grade.json and grade.html (default: TRAJECTORY-STEM-grade beside the
-        trajectory).
+        trajectory), by the rule of output folders (files.outputs): other files there are
+        kept, and an earlier grade.json this one differs from is replaced only with ``force``.
+    force : bool
+        Replace an earlier grade, and files of someone else's where the grade goes.
 
     Returns
     -------
-    (Grade, list of str, list of Path)
-        The grade, what the command prints and the files written.
+    (Grade, list of str, list of Path, list of str)
+        The grade, what the command prints, the files written and the entries of ``out``
+        kept.
     """
+    from ins_sim.files import outputs
     from ins_sim.practicum.criteria import load_criteria
 
     criteria = load_criteria(criteria)
@@ -270,9 +275,20 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None):
     result = grade(key, trajectory, criteria)
     path = Path(trajectory_path)
     out = Path(out) if out is not None else path.parent / f"{path.stem}-grade"
-    files = {out / name: data for name, data in grade_bytes(key, result).items()}
-    atomic.write_files(files)
-    return result, grade_lines(result), list(files)
+    files = grade_bytes(key, result)
+    run_dir = Path(run_dir)
+    inputs = [path, key.imu_path, run_dir / runs.TRUTH_NAME, run_dir / runs.SETTINGS_NAME]
+    with outputs.folder(
+        out,
+        "grade",
+        force=force,
+        inputs=inputs,
+        earlier=lambda folder: (folder / GRADE_FILES["json"]).is_file(),
+        planned=list(files),
+        guarded=lambda name: name == GRADE_FILES["json"],
+    ) as (tmp, written):
+        atomic.write_files({tmp / name: data for name, data in files.items()})
+    return result, grade_lines(result), [out / name for name in files], written.kept
 
 
 def cell(value):

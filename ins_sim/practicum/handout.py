@@ -10,8 +10,8 @@ no final position, no scenario; the log is copied byte for byte.
 
 from pathlib import Path
 
-from ins_sim.exceptions import InputError, named
-from ins_sim.files import atomic, imu_log, runs
+from ins_sim.exceptions import InputError
+from ins_sim.files import atomic, imu_log, outputs, runs
 from ins_sim.files.bounded import open_error
 from ins_sim.inputs import run as run_input
 from ins_sim.nav.navigator import alignment_samples
@@ -149,24 +149,20 @@ def handout_files(run_dir, imu=None, variant=None):
 
 
 def is_handout_dir(path):
-    """True for a folder a new hand-out may replace: an earlier hand-out, or empty."""
-    path = Path(path)
-    return (path / HANDOUT_FILES[1]).is_file() or not any(path.iterdir())
+    """True for a hand-out folder written before manifests (files.outputs): its start.txt."""
+    return (Path(path) / HANDOUT_FILES[1]).is_file()
 
 
-def check_target(path, replaceable, what):
-    """InputError unless ``path`` is free or a folder ``replaceable(path)`` allows replacing."""
-    path = Path(path)
-    if path.exists() and not (path.is_dir() and replaceable(path)):
-        raise InputError(
-            path, f"exists and is not {what}; remove it or write elsewhere with {named('out')}"
-        )
-
-
-def write_handout(run_dir, out, imu=None):
-    """Write the hand-out folder ``out`` whole (handout_files); returns the paths written."""
-    check_target(out, is_handout_dir, "a hand-out folder")
-    files = handout_files(run_dir, imu)
-    with atomic.directory(out, replaceable=is_handout_dir) as tmp:
+def write_handout(run_dir, out, imu=None, force=False):
+    """Write the hand-out files (handout_files) into the folder ``out`` by the rule of output
+    folders (files.outputs: what else the folder holds is kept; a file of someone else's
+    where a hand-out file goes is replaced only with ``force``; the run's own files never).
+    Returns (the paths written, the entries of ``out`` kept)."""
+    run_dir, out = Path(run_dir), Path(out)
+    inputs = [run_dir / log_name(imu), run_dir / runs.SETTINGS_NAME]
+    with outputs.folder(
+        out, "handout", force=force, inputs=inputs, earlier=is_handout_dir, planned=HANDOUT_FILES
+    ) as (tmp, written):
+        files = handout_files(run_dir, imu)
         atomic.write_files({tmp / name: data for name, data in files.items()})
-    return [Path(out) / name for name in files]
+    return [out / name for name in files], written.kept

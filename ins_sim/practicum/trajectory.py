@@ -8,15 +8,18 @@ not interpreted); lines may end in CRLF; blank lines are skipped. Every number i
 decimal (bounded.check_number): a decimal comma, a word, NaN or infinity is refused naming
 the line and the column.
 
-Reading is bounded as for every user's file: lines of at most bounded.MAX_LINE_BYTES, files of
-at most MAX_BYTES. A fast pass (a scan of the bytes, then pandas' C parser) reads a well-formed
-file; whatever it does not take goes to the careful pass, line by line, which names the first
-bad line. Both give the same numbers for every file the fast pass takes.
+Reading is bounded as for every user's file: a regular file (files.intake), lines of at most
+bounded.MAX_LINE_BYTES, files of at most MAX_BYTES. The data is read in blocks: a fast pass (a
+scan of the bytes, then pandas' C parser) reads a well-formed block; a block it does not take
+goes to the careful pass, line by line, which names the first bad line. Both give the same
+numbers for every file the fast pass takes.
 
 ``match`` then puts the rows on the log's sample times and says clearly when the file looks
 like radians, like metres East and North of the start, or like another flight.
 """
 
+import array
+import io
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +30,6 @@ import pandas as pd
 from ins_sim.exceptions import InputError
 from ins_sim.files.bounded import (
     BOM,
-    SCAN_BYTES,
     check_lines,
     check_number,
     fields_of,
@@ -35,6 +37,7 @@ from ins_sim.files.bounded import (
     line_of_row,
     open_error,
 )
+from ins_sim.files.intake import regular
 from ins_sim.files.tables import NAV_COLUMNS, rows_at, time_keys
 from ins_sim.nav.earth import position_errors_m
 
@@ -45,7 +48,10 @@ SHORT_COLUMNS = NAV_COLUMNS[:4]
 WIDTHS = (4, 10)
 DATA_BYTES = np.zeros(256, dtype=bool)
 DATA_BYTES[np.frombuffer(b"0123456789+-.eE, \t\r\n", dtype=np.uint8)] = True
-"""The bytes a line of numbers may hold; a file with others goes to the careful pass."""
+"""The bytes a line of numbers may hold; a block with others goes to the careful pass."""
+BLOCK_BYTES = 1 << 22
+"""Data read and parsed at a time (4 MiB, about 90 000 rows): the careful pass reads at most
+one block where pandas' parser stops."""
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 HEADER_SPLIT = re.compile(r"[\s,;]+")
 DECIMAL_COMMA = re.compile(r"[+-]?[0-9]*,[0-9]+\Z")
@@ -127,34 +133,39 @@ def _has_bom(path):
         return f.read(len(BOM)) == BOM
 
 
-def _only_data_bytes(path, offset):
-    """True if every byte from ``offset`` on is one of DATA_BYTES."""
+def _blocks(path, offset):
+    """The bytes of the file from byte ``offset`` on (the first data line) in
+    blocks of about BLOCK_BYTES cut at line ends."""
     with open(path, "rb") as f:
         f.seek(offset)
-        while chunk := f.read(SCAN_BYTES):
-            if not DATA_BYTES[np.frombuffer(chunk, dtype=np.uint8)].all():
-                return False
-    return True
+        rest = b""
+        while chunk := f.read(BLOCK_BYTES):
+            data = rest + chunk
+            cut = data.rfind(b"\n") + 1
+            if cut == 0:
+                rest = data
+                continue
+            yield data[:cut]
+            rest = data[cut:]
+        if rest:
+            yield rest
 
 
-def _fast(path, first_line, offset):
-    """The (n, 4 or 10) table by pandas' C parser, or None where the careful pass must look."""
-    if not _only_data_bytes(path, offset):
+def _parse_block(block, comma):
+    """The (n, 4 or 10) table of a block of data lines by pandas' C parser, or None where the
+    careful pass must look (a byte no number holds, a field pandas does not take, a value that
+    is not finite, rows of other widths)."""
+    if not DATA_BYTES[np.frombuffer(block, dtype=np.uint8)].all():
         return None
-    with open(path, "rb") as f:
-        f.seek(offset)
-        first = f.readline()
-    comma = b"," in first
     try:
         frame = pd.read_csv(
-            path,
+            io.BytesIO(block),
             sep="," if comma else r"\s+",
             skipinitialspace=comma,
             header=None,
-            skiprows=first_line - 1,
             dtype=np.float64,
             engine="c",
-            encoding="utf-8-sig" if _has_bom(path) else "latin-1",
+            encoding="latin-1",
         )
     except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError):
         return None
@@ -162,6 +173,33 @@ def _fast(path, first_line, offset):
     if table.ndim != 2 or table.shape[1] not in WIDTHS or not np.isfinite(table).all():
         return None
     return table
+
+
+def _read_table(path, first_line, offset, capacity):
+    """The (n, 4 or 10) table of the data lines from ``first_line`` (at byte ``offset``):
+    block by block (_blocks) by pandas' C parser, and a block it does not take by the careful
+    pass, line by line. A bad line is thus found where it is, with the memory of the rows
+    before it and the time of one careful block: a file of ten million rows with one bad last
+    line is refused at pandas' pace (benchmarks/bench_practicum.py). ``capacity``: the file's
+    number of lines, a bound of its rows."""
+    with open(path, "rb") as f:
+        f.seek(offset)
+        comma = b"," in f.readline()
+    table, n, width, line = None, 0, None, first_line
+    for block in _blocks(path, offset):
+        part = _parse_block(block, comma)
+        if part is None or (width is not None and part.shape[1] != width):
+            numbered = enumerate(block.splitlines(keepends=True), start=line)
+            part = _careful_rows(path, numbered, first_line, width)
+        line += block.count(b"\n")
+        if not len(part):
+            continue
+        if table is None:
+            width = part.shape[1]
+            table = np.empty((capacity, width))
+        table[n : n + len(part)] = part
+        n += len(part)
+    return np.empty((0, WIDTHS[0])) if table is None else table[:n].copy()
 
 
 def _width_problem(text, fields):
@@ -185,13 +223,13 @@ def _width_problem(text, fields):
     )
 
 
-def careful(path, first_line):
-    """The table of a file, line by line from ``first_line``: every field checked, InputError
-    naming the first bad line. Returns an (n, 4 or 10) array (n may be 0)."""
-    rows = []
-    width = None
-    for number, raw in _raw_lines(path):
-        if number < first_line or not raw.strip():
+def _careful_rows(path, numbered, first_line, width=None):
+    """The table of the (line number, bytes) lines ``numbered`` of ``path``, every field
+    checked; the first row is at ``first_line`` and has ``width`` columns (None: this row's).
+    InputError naming the first bad line. An (n, 4 or 10) array."""
+    rows = array.array("d")
+    for number, raw in numbered:
+        if not raw.strip():
             continue
         where = f"{path}:{number}"
         text = _text(raw)
@@ -212,11 +250,19 @@ def careful(path, first_line):
                 raise InputError(
                     where, f"column {k} is empty (two separators in a row, or one at the end)"
                 )
-        rows.append([check_number(field, where, k) for k, field in enumerate(fields, start=1)])
-    return np.array(rows, dtype=np.float64).reshape(len(rows), width or WIDTHS[0])
+        rows.extend(check_number(field, where, k) for k, field in enumerate(fields, start=1))
+    width = width or WIDTHS[0]
+    return np.frombuffer(rows, dtype=np.float64).reshape(len(rows) // width, width).copy()
 
 
-def read_trajectory(path):
+def careful(path, first_line):
+    """The table of a file, line by line from ``first_line``: every field checked, InputError
+    naming the first bad line. Returns an (n, 4 or 10) array (n may be 0)."""
+    numbered = ((n, raw) for n, raw in _raw_lines(path) if n >= first_line)
+    return _careful_rows(path, numbered, first_line)
+
+
+def read_trajectory(path, within=None):
     """Read a student's trajectory.
 
     Parameters
@@ -224,6 +270,9 @@ def read_trajectory(path):
     path : str or Path
         The file (module docstring: 4 or 10 columns, blanks, tabs or commas, an optional
         header line, CRLF, a byte-order mark).
+    within : str, Path or None
+        The folder the file was found in (a class's submissions): a link out of it is refused
+        (files.intake.regular).
 
     Returns
     -------
@@ -233,32 +282,29 @@ def read_trajectory(path):
     Raises
     ------
     InputError
-        One line naming the file, and the line where there is one: a file too large, not text,
+        One line naming the file, and the line where there is one: not a regular file (a
+        FIFO, a device, a link out of ``within``), a file too large, not text,
         a line too long, a field that is not an ASCII number, a row of another width, no rows,
         a time that does not increase.
     """
-    path = Path(path)
+    path = regular(path, within)
     try:
         size = path.stat().st_size
         with open(path, "rb") as f:
             opening = f.read(2)
     except OSError as exc:
         raise open_error(path, exc) from None
-    if path.is_dir():
-        raise InputError(path, "is a folder, not a file")
     if size > MAX_BYTES:
         raise InputError(
             path, f"larger than {MAX_BYTES >> 20} MiB; a trajectory of a flight is far smaller"
         )
     if opening in UTF16_BOMS:
         raise InputError(path, "UTF-16 text: save the file as plain text (ASCII or UTF-8)")
-    check_lines(path)
+    capacity = check_lines(path)
     header, first_line, offset = _start(path)
     if first_line is None:
         raise InputError(path, "holds no rows of numbers")
-    table = _fast(path, first_line, offset)
-    if table is None:
-        table = careful(path, first_line)
+    table = _read_table(path, first_line, offset, capacity)
     if len(table) == 0:
         raise InputError(path, "holds no rows of numbers")
     columns = table.shape[1]

@@ -64,7 +64,6 @@ def load(path):
             f"no truth for it ({truth_path} is missing): compare scores results against their "
             "flight's truth",
         )
-    settings_path = truth_path.parent / runs.SETTINGS_NAME
     navigation = saved.get("navigation") if isinstance(saved.get("navigation"), dict) else {}
     config = (
         NavigatorConfig.from_settings(navigation, summary_file) if "method" in navigation else None
@@ -74,7 +73,7 @@ def load(path):
         truth_path=truth_path,
         nav=tables.read_csv(nav_path),
         truth=tables.read_csv(truth_path),
-        settings=tables.read_json(settings_path) if settings_path.is_file() else {},
+        settings=runs.read_settings(truth_path.parent),
         navigation=navigation,
         config=config,
     )

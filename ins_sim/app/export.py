@@ -7,7 +7,7 @@ import numpy as np
 
 from ins_sim.app.outcome import Outcome, wrote_line
 from ins_sim.exceptions import InputError, named
-from ins_sim.files import atomic, runs, tables
+from ins_sim.files import atomic, outputs, runs, tables
 from ins_sim.report.export import gpx_bytes, keep_rows, kml_bytes, points
 
 
@@ -62,6 +62,15 @@ def run(run_dir=None, *, nav_name=None, kml=None, gpx=None):
     if kml is None and gpx is None:
         raise InputError("export", f"give {named('kml')} FILE or {named('gpx')} FILE (or both)")
     run_dir = runs.latest_run() if run_dir is None else Path(run_dir)
+    outputs.check_not_inputs(
+        [p for p in (kml, gpx) if p is not None],
+        [
+            run_dir / runs.TRUTH_NAME,
+            run_dir / runs.SETTINGS_NAME,
+            runs.result_paths(run_dir, nav_name)["nav"],
+        ],
+        elsewhere="give another file to write",
+    )
     title, lines, marks = tracks(run_dir, nav_name)
     files = {}
     if kml is not None:

@@ -120,7 +120,9 @@ def write_files(files, remove=(), manifest=None):
     """Write the {path: content} ``files`` (bytes, or iterables of bytes chunks, formatted
     while they are written) as one step: each to a temporary, and only when all are written,
     all renamed into place with signals held. On any failure nothing is replaced and the
-    temporaries are removed. The files get 0666 less the umask.
+    temporaries are removed; the temporaries a killed writer left beside them are removed
+    first (clean_leftovers), and an error names the file, never its temporary. The files get
+    0666 less the umask.
 
     ``manifest``, a (path, make) pair, adds a file listing the others: make({path: (bytes,
     sha256 hex)}) gives its bytes. It is put in place first, and the ``remove`` paths (files
@@ -129,6 +131,8 @@ def write_files(files, remove=(), manifest=None):
     readers refuse such a set. Returns the paths written, the manifest last.
     """
     written = {}
+    for folder in {Path(p).parent for p in files}:
+        clean_leftovers(folder)
     try:
         for path, content in files.items():
             tmp, size, digest = _write_temporary(Path(path), content)
@@ -147,7 +151,7 @@ def write_files(files, remove=(), manifest=None):
                 try:
                     os.replace(written[path][0], path)
                 except OSError as exc:
-                    raise _named(exc, path) from None
+                    raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
                 committed.append(path)
     except BaseException:
         for tmp, _, _ in written.values():

@@ -56,7 +56,12 @@ class StrictLoader(yaml.SafeLoader):
                 f"a number of {len(node.value)} characters (at most {MAX_NUMBER_CHARS})",
                 node.start_mark,
             )
-        return construct(self, node)
+        value = construct(self, node)
+        if not math.isfinite(value):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{node.value} is not a finite number", node.start_mark
+            )
+        return value
 
     def construct_yaml_int(self, node):
         return self._number(node, yaml.SafeLoader.construct_yaml_int)

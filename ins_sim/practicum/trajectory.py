@@ -180,7 +180,7 @@ def _read_table(path, first_line, offset, capacity):
     block by block (_blocks) by pandas' C parser, and a block it does not take by the careful
     pass, line by line. A bad line is thus found where it is, with the memory of the rows
     before it and the time of one careful block: a file of ten million rows with one bad last
-    line is refused at pandas' pace (benchmarks/bench_practicum.py). ``capacity``: the file's
+    line is refused at pandas' pace, with the memory of its table. ``capacity``: the file's
     number of lines, a bound of its rows."""
     with open(path, "rb") as f:
         f.seek(offset)

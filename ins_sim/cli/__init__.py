@@ -12,6 +12,7 @@ stderr and exits with app.outcome.Status.BAD_INPUT.
 
 import argparse
 import importlib
+import os
 import re
 import signal
 import sys
@@ -20,7 +21,7 @@ import warnings
 from pathlib import Path
 
 from ins_sim.app.outcome import Status
-from ins_sim.exceptions import InputError, naming_parameters
+from ins_sim.exceptions import InputError, naming_parameters, printable
 from ins_sim.parameters import flag
 from ins_sim.version import __version__
 
@@ -125,6 +126,14 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+def _stdout_closed():
+    """The reader of stdout has gone (``| head``): what is left to print goes nowhere, the
+    command's work and exit status stand, and Python's flush at exit finds nothing to say."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+
+
 def main(argv=None):
     """Run one command; the exit status is an app.outcome.Status: OK, FLIGHT_FAILED (a flight
     that failed), BAD_INPUT (bad input or a file that cannot be written, one line naming it)
@@ -148,13 +157,18 @@ def main(argv=None):
             except InputError as exc:
                 print(f"{said}: {exc}", file=sys.stderr)
                 return Status.BAD_INPUT
-        for line in outcome.lines:
-            print(line)
+        try:
+            for line in outcome.lines:
+                print(printable(line))
+            sys.stdout.flush()
+        except BrokenPipeError:
+            _stdout_closed()
         if outcome.problem is not None:
-            print(f"{said}: {outcome.problem}", file=sys.stderr)
+            print(f"{said}: {printable(outcome.problem)}", file=sys.stderr)
         return outcome.status
     except OSError as exc:
-        print(f"{said}: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        where = printable(exc.filename or "")
+        print(f"{said}: {where}: {printable(exc.strerror or exc)}", file=sys.stderr)
         return Status.BAD_INPUT
     except KeyboardInterrupt:
         done = atomic.committed[already:]

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from matplotlib.image import imsave
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.text import Text
 from matplotlib.ticker import ScalarFormatter
 from matplotlib.transforms import blended_transform_factory
 
@@ -242,9 +243,20 @@ def _png(rgb):
     return buffer.getvalue()
 
 
+def plain_text(fig):
+    """Make every text of ``fig`` that holds a dollar sign (a result's name, a scenario's
+    title, a student's name) plain text: matplotlib would read what lies between two ``$`` as
+    mathtext, and refuse or render it. The package writes no mathtext of its own; tick labels
+    made at drawing time (a log axis's powers of ten) are not touched."""
+    for text in fig.findobj(Text):
+        if "$" in text.get_text():
+            text.set_parse_math(False)
+
+
 def png_bytes(fig, dpi=None):
     """The Figure as PNG bytes at ``dpi`` (default: the figure's own); no timestamp or software
-    tag, so that the same figure gives the same bytes."""
+    tag, so that the same figure gives the same bytes; its texts plain (plain_text)."""
+    plain_text(fig)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
     return buffer.getvalue()
@@ -254,7 +266,8 @@ def panel_pngs(fig, panels):
     """(PNG of the whole Figure, {name: PNG of one panel}) from a single drawing; ``panels``
     maps names to Axes, each cut out with CROP_IN of room around it for its labels, title and
     phase strip (the layout is fixed, so that the room is known without measuring text), but
-    not reaching up into a figure legend above it."""
+    not reaching up into a figure legend above it. Texts are plain (plain_text)."""
+    plain_text(fig)
     fig.canvas.draw()
     rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
     height, width = rgb.shape[:2]

@@ -112,8 +112,16 @@ class Fit:
 
 
 def fit(curve, channel, dt_s, duration_s):
-    """Fit the model to one channel of a Curve (the module's docstring)."""
+    """Fit the model to one channel of a Curve (the module's docstring). A channel whose
+    Allan deviation is zero at every tau (a log without errors on it: a constant reading)
+    fits no term; the taus where it is zero are left out of the relative fit otherwise."""
     measured = curve.adev[:, channel] ** 2
+    seen = measured > 0.0
+    if not seen.any():
+        return Fit(quantum=0.0, white=0.0, markov_sigma=0.0, markov_time_s=None, walk=0.0)
+    if not seen.all():
+        curve = Curve(curve.tau_s[seen], curve.adev[seen], curve.half_width[seen])
+        measured = measured[seen]
     weight = 1.0 / curve.half_width
     times = np.logspace(np.log10(2.0 * dt_s), np.log10(duration_s / 3.0), TIME_GRID)
     best = (np.inf, None, None)

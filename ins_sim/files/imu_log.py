@@ -150,6 +150,24 @@ def _parse(path, first_data):
     return frame.to_numpy()
 
 
+def beyond_range(omega_dps, f_mps2):
+    """(sample index, problem) of the first rate or specific force (n, 3 arrays) beyond what an
+    IMU reads (MAX_RATE_DPS, MAX_SPECIFIC_FORCE_MPS2), or None: the one rule read_log applies
+    and the commands that write a log (corrupt) apply before writing."""
+    for values, limit, what, unit in (
+        (omega_dps, MAX_RATE_DPS, "rate", "deg/s"),
+        (f_mps2, MAX_SPECIFIC_FORCE_MPS2, "specific force", "m/s^2"),
+    ):
+        beyond = ~(np.abs(values) <= limit)
+        if beyond.any():
+            k, axis = np.argwhere(beyond)[0]
+            return int(k), (
+                f"{what} {values[k, axis]:g} {unit} on axis z{axis + 1} is beyond what an IMU "
+                f"reads (at most {limit:g} {unit})"
+            )
+    return None
+
+
 def read_log(path, rate_hz=IMU_RATE_HZ):
     """Read and check a log in the practicum's format.
 
@@ -186,19 +204,9 @@ def read_log(path, rate_hz=IMU_RATE_HZ):
         if table is None or table.size == 0:
             raise InputError(path, "holds no samples")
         raise InputError(path, "could not be read as seven columns of numbers")
-    for columns, limit, what in (
-        (slice(1, 4), MAX_RATE_DPS, "rate"),
-        (slice(4, 7), MAX_SPECIFIC_FORCE_MPS2, "specific force"),
-    ):
-        beyond = np.abs(table[:, columns]) > limit
-        if beyond.any():
-            k, axis = np.argwhere(beyond)[0]
-            unit = "deg/s" if what == "rate" else "m/s^2"
-            raise InputError(
-                _line_of(path, first_data, k),
-                f"{what} {table[k, columns][axis]:g} {unit} on axis z{axis + 1} is beyond what an "
-                f"IMU reads (at most {limit:g} {unit})",
-            )
+    beyond = beyond_range(table[:, 1:4], table[:, 4:7])
+    if beyond is not None:
+        raise InputError(_line_of(path, first_data, beyond[0]), beyond[1])
     t_s = table[:, 0]
     dt_s = np.diff(t_s)
     nominal_s = 1.0 / rate_hz

@@ -13,7 +13,7 @@ CLIMB_PITCH_RANGE_DEG) are flight.phases' and are read from here too.
 from dataclasses import dataclass
 from pathlib import Path
 
-from ins_sim.constants import IMU_RATE_HZ
+from ins_sim.constants import IMU_RATE_HZ, MAX_FLIGHT_S
 from ins_sim.exceptions import Parameter
 from ins_sim.files import checks, packaged
 from ins_sim.files.yaml_keys import load_mapping
@@ -30,6 +30,10 @@ MIN_ALIGN_S = 180.0
 """The manual's alignment: three minutes or more (section 4.1)."""
 MIN_SETTLE_S = 30.0
 """Residual gear oscillation lasts ~30 s after the start on the ground (docs/jsbsim.md)."""
+MAX_SETTLE_S = 600.0
+"""Longest settling: twenty times what the gear needs."""
+MAX_LEVER_ARM_M = 100.0
+"""Largest lever arm of the IMU on an axis, m: larger than any aircraft (a 747 is 71 m long)."""
 
 
 @dataclass(frozen=True)
@@ -126,9 +130,19 @@ def load_scenario(path, seed=None):
         heading_deg=st.number("heading_deg", "deg", low=0.0, high=360.0),
     )
     st.done()
-    settle_s = s.number("settle_s", "s", low=MIN_SETTLE_S, why=" (the gear settles in about 30 s)")
+    settle_s = s.number(
+        "settle_s",
+        "s",
+        low=MIN_SETTLE_S,
+        high=MAX_SETTLE_S,
+        why=" (the gear settles in about 30 s)",
+    )
     align_s = s.number(
-        "align_s", "s", low=MIN_ALIGN_S, why=" (the manual aligns for 3 minutes or more)"
+        "align_s",
+        "s",
+        low=MIN_ALIGN_S,
+        high=MAX_FLIGHT_S,
+        why=" (the manual aligns for 3 minutes or more)",
     )
     imu_section = s.section("imu", default={})
     imu = Imu(
@@ -142,6 +156,12 @@ def load_scenario(path, seed=None):
         ),
         lever_arm_m=imu_section.vector("lever_arm_m", "m", default=aircraft.lever_arm_m),
     )
+    if max(map(abs, imu.lever_arm_m)) > MAX_LEVER_ARM_M:
+        imu_section.fail(
+            "lever_arm_m",
+            f"expected at most {MAX_LEVER_ARM_M:g} m on each axis (an aircraft's size), found "
+            f"{list(imu.lever_arm_m)}",
+        )
     imu_section.done()
     file_seed = s.seed("seed")
     sensor_errors = _sensor_errors(s.section("sensor_errors", default={}))

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ins_sim.constants import MAX_FLIGHT_S
 from ins_sim.exceptions import InputError
 from ins_sim.files.yaml_keys import load_mapping
 
@@ -40,6 +41,11 @@ CRITERIA = {
     ),
 }
 """name -> (unit, what its value is), in the order of the grade's table."""
+MAX_FACTOR = 1000.0
+"""Largest factor: a thousand times the reference's error passes any navigator that runs."""
+MAX_MARGIN = 1e9
+"""Largest margin in its unit (m, m/s or arcmin): beyond any error a flight can have, and far
+from the floats' end, so that factor x base + margin stays finite."""
 MARGIN_KEYS = {"m": "margin_m", "m/s": "margin_mps", "arcmin": "margin_arcmin"}
 TEN_COLUMNS = ("velocity_from_reference", "attitude_from_reference")
 """Criteria of the velocity and attitude columns, graded for files of 10 columns only."""
@@ -121,10 +127,11 @@ def load_criteria(path=None):
             continue
         section = top.section(name)
         if name == "coverage":
-            items.append(Criterion(name, 0.0, section.number("max_gap_s", "s", low=0.0)))
+            gap_s = section.number("max_gap_s", "s", low=0.0, high=MAX_FLIGHT_S)
+            items.append(Criterion(name, 0.0, gap_s))
         else:
-            factor = section.number("factor", "(a pure number)", low=0.0)
-            margin = section.number(MARGIN_KEYS[unit], unit, low=0.0)
+            factor = section.number("factor", "(a pure number)", low=0.0, high=MAX_FACTOR)
+            margin = section.number(MARGIN_KEYS[unit], unit, low=0.0, high=MAX_MARGIN)
             items.append(Criterion(name, factor, margin))
         section.done()
     if not items:

@@ -44,7 +44,16 @@ def corrupt_run(run_dir, errors, seed, name, preset=None):
         )
     log = imu_log.read_log(run_dir / runs.IMU_NAME, rate_hz=rate_hz)
     out_path = run_dir / runs.corrupted_name(name)
-    imu_log.write_log(out_path, corrupt_log(log, errors, seed, where=run_dir / runs.IMU_NAME))
+    corrupted = corrupt_log(log, errors, seed, where=run_dir / runs.IMU_NAME)
+    beyond = imu_log.beyond_range(corrupted.omega_dps, corrupted.f_mps2)
+    if beyond is not None:
+        k, problem = beyond
+        raise InputError(
+            "sensor errors",
+            f"at t = {corrupted.t_s[k]:.2f} s the corrupted log's {problem}; nothing written, "
+            "as no command could read such a log: give smaller errors",
+        )
+    imu_log.write_log(out_path, corrupted)
     settings["sensor_errors"] = {
         **(recorded or {}),
         name: record(errors, seed, out_path.name, preset),

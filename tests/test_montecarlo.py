@@ -202,7 +202,7 @@ def test_an_interrupted_run_resumes_to_the_same_bytes(tmp_path, client):
 
     def interrupt(done, total):
         """Ctrl-C once a batch of realizations is on disk."""
-        if any((tmp_path / ".resumed.batches").glob("batch-*.npz")):
+        if any((tmp_path / ".resumed.batches").rglob("batch-*.npz")):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):

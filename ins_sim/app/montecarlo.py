@@ -137,7 +137,9 @@ def monte_carlo(
             "alignment",
         )
     if client is None:
-        engine.check_cluster(workers, scheduler)
+        engine.check_cluster(workers, scheduler, dashboard_port)
+        if scheduler is not None:
+            engine.check_scheduler(scheduler)
     inp = run_input.resolve(run_dir, align_s=config.align_s)
     if inp.truth_path is None:
         raise InputError(run_dir, f"a Monte Carlo scores against {runs.TRUTH_NAME}: none here")
@@ -200,51 +202,56 @@ def monte_carlo(
     )
     batches = engine.Batches(out_dir, fingerprint)
     batches.start(resume)
-    series = np.empty((n_runs, len(grid), len(ERRORS)))
-    drawn = np.empty((n_runs, len(DRAWN_COLUMNS)))
-    if client is not None:
-        resumed, ideal = engine.run_realizations(
-            client, campaign, errors, seed, n_runs, batches, series, drawn, progress
-        )
-    else:
-        with engine.client_of(workers, scheduler, dashboard_port) as own:
+    try:
+        series = np.empty((n_runs, len(grid), len(ERRORS)))
+        drawn = np.empty((n_runs, len(DRAWN_COLUMNS)))
+        if client is not None:
             resumed, ideal = engine.run_realizations(
-                own, campaign, errors, seed, n_runs, batches, series, drawn, progress
+                client, campaign, errors, seed, n_runs, batches, series, drawn, progress
             )
-    t_grid = log.t_s[n_align + grid]
-    stats = statistics.statistics(series, t_grid, t_grid - log.t_s[n_align], ideal, model)
-    summary = {
-        "kind": KIND,
-        "scenario": inp.settings.get("scenario"),
-        "run": str(Path(run_dir)),
-        "imu": inp.imu_path.name,
-        "runs": n_runs,
-        "seed": seed,
-        "preset": preset,
-        "name": name,
-        "errors": errors_to_mapping(errors),
-        "navigation": navigation,
-        "step_s": step_s,
-        "model_sensor_states": list(model.groups),
-        "statistics": statistics.summary_of(stats),
-    }
-    files = {
-        "stats.csv": tables.format_csv(stats, statistics.decimals()),
-        "runs.parquet": statistics.parquet_bytes(statistics.runs_table(series, drawn)),
-        "summary.json": tables.json_bytes(summary),
-    }
-    if report:
-        from ins_sim.montecarlo import page  # matplotlib loads only for a report
-        from ins_sim.report.plots import png_bytes
+        else:
+            with engine.client_of(workers, scheduler, dashboard_port) as own:
+                resumed, ideal = engine.run_realizations(
+                    own, campaign, errors, seed, n_runs, batches, series, drawn, progress
+                )
+        t_grid = log.t_s[n_align + grid]
+        stats = statistics.statistics(series, t_grid, t_grid - log.t_s[n_align], ideal, model)
+        summary = {
+            "kind": KIND,
+            "scenario": inp.settings.get("scenario"),
+            "run": str(Path(run_dir)),
+            "imu": inp.imu_path.name,
+            "runs": n_runs,
+            "seed": seed,
+            "preset": preset,
+            "name": name,
+            "errors": errors_to_mapping(errors),
+            "navigation": navigation,
+            "step_s": step_s,
+            "model_sensor_states": list(model.groups),
+            "statistics": statistics.summary_of(stats),
+        }
+        files = {
+            "stats.csv": tables.format_csv(stats, statistics.decimals()),
+            "runs.parquet": statistics.parquet_bytes(statistics.runs_table(series, drawn)),
+            "summary.json": tables.json_bytes(summary),
+        }
+        if report:
+            from ins_sim.montecarlo import page  # matplotlib loads only for a report
+            from ins_sim.report.plots import png_bytes
 
-        title = f"{inp.settings.get('scenario') or 'run'}: Monte Carlo of {n_runs} runs ({name})"
-        png = png_bytes(page.figure(stats, series, title))
-        files["montecarlo.html"] = page.html_page(summary, png, title).encode("utf-8")
-        files["montecarlo.png"] = png
-    with atomic.directory(out_dir, replaceable=is_montecarlo_dir) as tmp:
-        for file_name, data in files.items():
-            (tmp / file_name).write_bytes(data)
-    batches.remove()
+            title = (
+                f"{inp.settings.get('scenario') or 'run'}: Monte Carlo of {n_runs} runs ({name})"
+            )
+            png = png_bytes(page.figure(stats, series, title))
+            files["montecarlo.html"] = page.html_page(summary, png, title).encode("utf-8")
+            files["montecarlo.png"] = png
+        with atomic.directory(out_dir, replaceable=is_montecarlo_dir) as tmp:
+            for file_name, data in files.items():
+                (tmp / file_name).write_bytes(data)
+        batches.remove()
+    finally:
+        batches.release()
     return MonteCarloResult(
         out_dir=out_dir,
         stats=stats,

@@ -6,18 +6,34 @@ an interrupted run resumes (``resume``).
 
 Batches: realizations [b B, (b + 1) B) form batch b (B = BATCH_RUNS); when all of a batch
 are in, ``batch-BBBBBB.npz`` (arrays ``runs``, ``series``, ``drawn``) is written atomically
-into the batch folder, beside ``settings.json``, the fingerprint of what the realizations
-depend on. A resumed run takes the batches of a folder whose fingerprint matches.
+into the campaign's batch folder ``.NAME.batches/KEY/`` beside the output, KEY the SHA-256 of
+the fingerprint of what the realizations depend on (log, truth, errors, seed, navigation,
+grid), which ``settings.json`` holds. A campaign locks its folder while it runs (fcntl.flock):
+two campaigns of the same output never share batches, and a second one of the same settings
+is refused while the first runs. A resumed run takes the batches of its own folder; one that
+cannot be read whole counts as absent and is computed again.
+
+A given scheduler is first asked for its handshake (check_scheduler): a Dask scheduler speaks
+first on a new connection, framed as distributed's protocol frames it; a peer that is silent
+past CONNECT_TIMEOUT_S, or answers anything else (an HTTP service, an SSH server), is refused
+in one line before distributed.Client is given the address.
 """
 
 import contextlib
+import fcntl
+import hashlib
 import io
 import logging
+import os
 import re
 import shutil
 import signal
+import socket
+import struct
 import threading
+import time
 import uuid
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -32,21 +48,101 @@ SCHEDULER = re.compile(r"tcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):([0-9]{1,5})
 CONNECT_TIMEOUT_S = 10.0
 """How long to wait for a given scheduler to answer."""
 LOCAL_HOST = "127.0.0.1"
+MAX_WORKERS = 512
+"""Most worker processes of a local cluster (each takes about 150 MB)."""
+MAX_HANDSHAKE_BYTES = 1 << 16
+"""Largest first message a Dask scheduler sends (its handshake is about 100 bytes)."""
 
 
-def check_cluster(workers, scheduler):
+def _positive_int(value):
+    return not isinstance(value, bool) and isinstance(value, int) and value >= 1
+
+
+def check_cluster(workers, scheduler, dashboard_port=None):
     """InputError unless ``scheduler`` is None or tcp://HOST:PORT, and, without a scheduler,
-    ``workers`` a positive int."""
+    ``workers`` a positive int up to MAX_WORKERS and ``dashboard_port`` None or a port of 1
+    to 65535."""
     if scheduler is not None:
         found = SCHEDULER.fullmatch(scheduler)
         if not found or not 0 < int(found[2]) < 65536:
             raise InputError(
                 Parameter("scheduler"), f"expected tcp://HOST:PORT, found {scheduler!r}"
             )
-    elif isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        return
+    if not _positive_int(workers):
         raise InputError(
             Parameter("workers"), f"expected a positive number of workers, found {workers!r}"
         )
+    if workers > MAX_WORKERS:
+        raise InputError(
+            Parameter("workers"), f"expected at most {MAX_WORKERS} workers, found {workers}"
+        )
+    if dashboard_port is not None and not (
+        _positive_int(dashboard_port) and dashboard_port < 65536
+    ):
+        raise InputError(
+            Parameter("dashboard_port"), f"expected a port of 1 to 65535, found {dashboard_port!r}"
+        )
+
+
+def _receive(sock, n, deadline):
+    """``n`` bytes from ``sock`` before the time.monotonic() ``deadline``; TimeoutError after
+    it, EOFError if the peer closes first."""
+    data = bytearray()
+    while len(data) < n:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise TimeoutError
+        sock.settimeout(left)
+        chunk = sock.recv(n - len(data))
+        if not chunk:
+            raise EOFError
+        data += chunk
+    return bytes(data)
+
+
+def check_scheduler(address, timeout_s=None):
+    """InputError (parameter scheduler) unless a Dask scheduler answers at ``address``
+    (tcp://HOST:PORT) within ``timeout_s`` (default CONNECT_TIMEOUT_S) in all: its first
+    message, the handshake, must arrive whole, framed as distributed.comm.tcp frames it (a
+    little-endian length, then distributed.protocol's frames) and decode by distributed's own
+    protocol to a mapping. Nothing but the connection is sent."""
+    from distributed.protocol import loads
+    from distributed.protocol.utils import unpack_frames
+
+    timeout_s = CONNECT_TIMEOUT_S if timeout_s is None else timeout_s
+    found = SCHEDULER.fullmatch(address)
+    host, port = found[1].strip("[]"), int(found[2])
+    deadline = time.monotonic() + timeout_s
+    where = Parameter("scheduler")
+    try:
+        with socket.create_connection((host, port), timeout=timeout_s) as sock:
+            (size,) = struct.unpack("<Q", _receive(sock, 8, deadline))
+            if not 16 <= size <= MAX_HANDSHAKE_BYTES:
+                raise ValueError(f"a first message of {size} bytes")
+            message = loads(unpack_frames(_receive(sock, size, deadline)))
+            if not isinstance(message, dict):
+                raise ValueError("a first message that is no handshake")
+    except TimeoutError:
+        raise InputError(
+            where,
+            f"no Dask scheduler answers at {address}: the peer said nothing within "
+            f"{timeout_s:g} s (a Dask scheduler greets at once)",
+        ) from None
+    except EOFError:
+        raise InputError(
+            where, f"the peer at {address} closed the connection: it is not a Dask scheduler"
+        ) from None
+    except OSError as exc:
+        raise InputError(
+            where, f"no Dask scheduler answers at {address} ({exc.strerror or exc})"
+        ) from None
+    except Exception:  # anything distributed's protocol cannot read: not a Dask peer
+        raise InputError(
+            where,
+            f"the peer at {address} is not a Dask scheduler (its first bytes are not Dask's "
+            "handshake)",
+        ) from None
 
 
 @contextlib.contextmanager
@@ -57,8 +153,9 @@ def client_of(workers=None, scheduler=None, dashboard_port=None):
     started here is closed on leaving, Ctrl-C included."""
     from distributed import Client, LocalCluster
 
-    check_cluster(workers, scheduler)
+    check_cluster(workers, scheduler, dashboard_port)
     if scheduler is not None:
+        check_scheduler(scheduler)
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError) as exc:
@@ -129,37 +226,80 @@ def batch_runs(batch, n_runs):
 
 
 class Batches:
-    """The batch folder of one Monte Carlo output (``.NAME.batches`` beside it)."""
+    """The batch folder of one campaign: ``.NAME.batches/KEY/`` beside the output folder NAME,
+    KEY the fingerprint's SHA-256 (module docstring), locked while the campaign runs."""
 
     SETTINGS = "settings.json"
+    LOCK = "lock"
+    KEY_CHARS = 16
 
     def __init__(self, out_dir, fingerprint):
         out_dir = Path(out_dir)
-        self.folder = out_dir.parent / f".{out_dir.name}.batches"
+        self.parent = out_dir.parent / f".{out_dir.name}.batches"
+        key = hashlib.sha256(tables.json_bytes(fingerprint)).hexdigest()[: self.KEY_CHARS]
+        self.folder = self.parent / key
         self.fingerprint = fingerprint
+        self._lock = None
 
     def path(self, batch):
         return self.folder / f"batch-{batch:06d}.npz"
 
-    def start(self, resume):
-        """Prepare the folder: with ``resume`` keep its batches if its fingerprint matches
-        (InputError if it does not), else begin empty."""
-        settings = self.folder / self.SETTINGS
-        if resume and settings.is_file():
-            if tables.read_json(settings) != self.fingerprint:
-                raise InputError(
-                    self.folder,
-                    "holds batches of a Monte Carlo with other settings (log, truth, errors, "
-                    f"seed, navigation or grid); run without {named('resume')} to start over",
-                )
-            return
-        shutil.rmtree(self.folder, ignore_errors=True)
-        self.folder.mkdir(parents=True)
-        tables.write_json(settings, self.fingerprint)
+    @staticmethod
+    def _locked(folder):
+        """A descriptor holding the lock of ``folder`` (made if need be), or None if another
+        process holds it."""
+        fd = os.open(folder / Batches.LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return None
+        return fd
 
-    def load(self, n_runs, shape):
+    def _others(self):
+        """The batch folders of this output that are not this campaign's."""
+        if not self.parent.is_dir():
+            return []
+        return [p for p in self.parent.iterdir() if p != self.folder]
+
+    def start(self, resume):
+        """Lock the campaign's folder and prepare it: with ``resume`` keep its batches
+        (InputError if only batches of other settings are there), else begin empty, the
+        unlocked batch folders of other settings of this output removed too. InputError if
+        another process runs this campaign now."""
+        mine = (self.folder / self.SETTINGS).is_file()
+        if resume and not mine and self._others():
+            raise InputError(
+                self.parent,
+                "holds batches of a Monte Carlo with other settings (log, truth, errors, "
+                f"seed, navigation or grid); run without {named('resume')} to start over",
+            )
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self._lock = self._locked(self.folder)
+        if self._lock is None:
+            raise InputError(
+                self.parent,
+                "another Monte Carlo of the same settings is writing these batches now; wait "
+                "for it to end",
+            )
+        if resume and mine and tables.read_json(self.folder / self.SETTINGS) == self.fingerprint:
+            return
+        for entry in self.folder.iterdir():
+            if entry.name != self.LOCK:
+                entry.unlink() if not entry.is_dir() else shutil.rmtree(entry)
+        if not resume:
+            for other in self._others():
+                fd = self._locked(other) if other.is_dir() else None
+                if fd is not None or not other.is_dir():
+                    _remove(other)
+                if fd is not None:
+                    os.close(fd)
+        tables.write_json(self.folder / self.SETTINGS, self.fingerprint)
+
+    def load(self, n_runs, shape, drawn_columns):
         """{batch: (series, drawn)} of the complete batches on disk among n_runs realizations
-        whose series have ``shape`` (grid, errors); unreadable files count as absent."""
+        whose series have ``shape`` (grid, errors) and ``drawn_columns`` drawn values; a file
+        that cannot be read whole (truncated, damaged, of other shapes) counts as absent."""
         found = {}
         for batch in range(batch_of(n_runs - 1) + 1):
             path = self.path(batch)
@@ -169,9 +309,14 @@ class Batches:
             try:
                 with np.load(path, allow_pickle=False) as data:
                     runs, series, drawn = data["runs"], data["series"], data["drawn"]
-            except (OSError, ValueError, KeyError):
+            except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
                 continue
-            if runs.tolist() == expected and series.shape == (len(expected), *shape):
+            if (
+                runs.tolist() == expected
+                and series.shape == (len(expected), *shape)
+                and drawn.shape == (len(expected), drawn_columns)
+                and np.isfinite(series).all()
+            ):
                 found[batch] = (series, drawn)
         return found
 
@@ -181,7 +326,24 @@ class Batches:
         atomic.write_bytes(self.path(batch), buffer.getvalue())
 
     def remove(self):
+        """Remove the campaign's folder (and the output's batch folder when it is empty)."""
         shutil.rmtree(self.folder, ignore_errors=True)
+        with contextlib.suppress(OSError):
+            self.parent.rmdir()
+
+    def release(self):
+        """Let go of the lock (the batches stay for a resume)."""
+        if self._lock is not None:
+            os.close(self._lock)
+            self._lock = None
+
+
+def _remove(path):
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        with contextlib.suppress(FileNotFoundError):
+            path.unlink()
 
 
 def run_realizations(client, campaign, errors, seed, n_runs, batches, series, drawn, progress):
@@ -191,7 +353,7 @@ def run_realizations(client, campaign, errors, seed, n_runs, batches, series, dr
     disk, the reference errors of the ideal log)."""
     from distributed import as_completed
 
-    on_disk = batches.load(n_runs, series.shape[1:])
+    on_disk = batches.load(n_runs, series.shape[1:], drawn.shape[1])
     for batch, (batch_series, batch_drawn) in on_disk.items():
         rows = list(batch_runs(batch, n_runs))
         series[rows] = batch_series

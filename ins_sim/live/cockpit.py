@@ -16,7 +16,6 @@ on its runway from its first frame. During the flight, FlightGear silent for
 import time
 
 from ins_sim.flight.hand import Controls
-from ins_sim.flight.pilot import FlightError
 
 CONTROLS_LOST_S = 10.0
 """FlightGear silent this long has quit (it sends at its frame rate, which drops to one frame
@@ -54,7 +53,8 @@ class FlightGearCockpit:
 
     def begin(self, fdm, send_state, stopped, say):
         """Wait for FlightGear's first controls, calling send_state() every WAIT_PACKET_S;
-        FlightError if ``stopped()`` (Ctrl-C) first. ``fdm`` is not needed here."""
+        KeyboardInterrupt if ``stopped()`` (Ctrl-C, SIGTERM) first: the command exits 130 with
+        nothing written. ``fdm`` is not needed here."""
         address = self.receiver.address
         say(
             f"waiting for FlightGear's controls on {address.local}:{address.controls_port} "
@@ -62,8 +62,8 @@ class FlightGearCockpit:
         )
         told_s = self.clock()
         while not self.receiver.poll():
-            if stopped():
-                raise FlightError("alignment", 0.0, "stopped before FlightGear answered")
+            if stopped():  # Ctrl-C or SIGTERM before any flight: nothing to keep
+                raise KeyboardInterrupt
             send_state()
             time.sleep(WAIT_PACKET_S)
             if self.clock() - told_s >= WAIT_MESSAGE_EVERY_S:

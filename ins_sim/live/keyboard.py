@@ -10,10 +10,15 @@ then press the opposite key or ``c``. The panel redraws and reads the keys every
 of wall time.
 """
 
+import contextlib
 import curses
 import math
+import os
+import sys
+import termios
 import time
 
+from ins_sim.exceptions import InputError, Parameter
 from ins_sim.flight.hand import Controls
 from ins_sim.flight.jsbsim_fdm import FIELD
 
@@ -206,11 +211,41 @@ class KeyboardPanel:
         screen.refresh()
 
 
+def check_terminal():
+    """InputError (parameter pilot) unless curses knows the terminal (TERM) well enough to
+    draw the panel: an unknown TERM fails in curses' set-up, before anything is flown."""
+    term = os.environ.get("TERM", "")
+    try:
+        curses.setupterm(term or None, sys.stdout.fileno())
+    except (curses.error, OSError) as exc:
+        raise InputError(
+            Parameter("pilot"),
+            f"keyboard cannot draw its panel on the terminal TERM={term!r} ({exc}); run it "
+            "in a terminal curses knows (TERM=xterm-256color, for one)",
+        ) from None
+
+
+def _no_flow_control():
+    """Turn off the terminal's XON/XOFF flow control (IXON) on stdin: Ctrl-S would otherwise
+    freeze the panel's output and every key after it, q and Ctrl-C included. curses.endwin
+    gives the terminal back as it was."""
+    with contextlib.suppress(termios.error, OSError):
+        fd = sys.stdin.fileno()
+        attrs = termios.tcgetattr(fd)
+        attrs[0] &= ~(termios.IXON | termios.IXOFF)
+        termios.tcsetattr(fd, termios.TCSANOW, attrs)
+
+
 def with_panel(title, align_end_s, function):
     """Run function(panel) with a KeyboardPanel on the terminal (curses), which is restored
-    however the function ends."""
+    however the function ends; flow control is off while it runs (_no_flow_control), and a
+    terminal curses cannot start on is one line (check_terminal's)."""
+
+    started = []
 
     def run(screen):
+        started.append(True)
+        _no_flow_control()
         screen.nodelay(True)
         screen.keypad(True)
         try:
@@ -219,4 +254,12 @@ def with_panel(title, align_end_s, function):
             pass
         return function(KeyboardPanel(screen, title, align_end_s))
 
-    return curses.wrapper(run)
+    check_terminal()
+    try:
+        return curses.wrapper(run)
+    except curses.error as exc:
+        if started:
+            raise
+        raise InputError(
+            Parameter("pilot"), f"keyboard cannot start its panel on this terminal ({exc})"
+        ) from None

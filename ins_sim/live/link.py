@@ -104,6 +104,7 @@ class ControlsReceiver:
     def __init__(self, address, where=FGFS):
         self.address = address
         self.latest = None
+        self.non_finite = 0
         self._socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self._socket.bind((address.local, address.controls_port))
@@ -119,7 +120,8 @@ class ControlsReceiver:
 
     def poll(self):
         """Read every packet waiting; True if a valid one came. ``latest`` is the last one
-        (native.NetControls); packets of another length or version are dropped."""
+        (native.NetControls); packets of another length or version are dropped, and so are
+        those with a NaN or infinite field, counted in ``non_finite``."""
         got = False
         while True:
             try:
@@ -128,6 +130,9 @@ class ControlsReceiver:
                 return got
             try:
                 self.latest = native.read_ctrls(packet)
+            except native.NonFinitePacket:
+                self.non_finite += 1
+                continue
             except native.PacketError:
                 continue
             got = True

@@ -10,6 +10,7 @@ FlightGear's; units are FlightGear's too (radians, metres for the position, feet
 for the velocities, knots for the calibrated airspeed; docs/flightgear.md).
 """
 
+import math
 import struct
 from dataclasses import dataclass
 
@@ -106,6 +107,10 @@ class PacketError(ValueError):
     """A UDP packet that is not the expected FlightGear packet."""
 
 
+class NonFinitePacket(PacketError):
+    """An FGNetCtrls packet with a NaN or infinite field."""
+
+
 def fdm_packet(values):
     """Bytes of one FGNetFDM version 24 packet.
 
@@ -151,7 +156,8 @@ class NetControls:
 
 def read_ctrls(packet):
     """The controls (NetControls) of an FGNetCtrls version 27 packet; PacketError if the
-    packet has another length or version."""
+    packet has another length or version, NonFinitePacket if a field is NaN or infinite (a
+    NaN brake would release every brake: the packet is not used)."""
     if len(packet) != CTRLS_BYTES:
         raise PacketError(f"{len(packet)} bytes: expected an FGNetCtrls packet of {CTRLS_BYTES}")
     fields = {
@@ -162,6 +168,9 @@ def read_ctrls(packet):
         raise PacketError(
             f"FGNetCtrls version {fields['version']}: expected {CTRLS_VERSION} (FlightGear 2020.3)"
         )
+    bad = [n for n, v in fields.items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise NonFinitePacket(f"FGNetCtrls field {bad[0]} is {fields[bad[0]]!r}: not a control")
     return NetControls(
         aileron=fields["aileron"],
         elevator=fields["elevator"],

@@ -41,7 +41,7 @@ class LiveFlight:
         self.pacer = pacing.Pacer(speed)
         self.every = pacing.samples_per_packet(scenario.imu.rate_hz, speed)
         self.align_end_s = scenario.settle_s + scenario.align_s
-        self.interrupted = False
+        self.interrupted = None
         self.fdm = None
         self.dt_s = None
         self._k = 0
@@ -75,7 +75,7 @@ class LiveFlight:
             return None
         self._tell(t_s)
         if self.interrupted:
-            return "Ctrl-C"
+            return self.interrupted
         return self.person.tick(state, t_s)
 
     def _tell(self, t_s):
@@ -111,6 +111,8 @@ def check_live(pilot, fgfs, speed):
         raise InputError(
             Parameter("pilot"), "keyboard draws its panel on a terminal; run it in one"
         )
+    if pilot == "keyboard":
+        keyboard.check_terminal()
     return pacing.check_speed(speed)
 
 
@@ -178,18 +180,25 @@ def fly_live(
             sender.close()
         if receiver is not None:
             receiver.close()
+            if receiver.non_finite:
+                say(
+                    f"dropped {receiver.non_finite} controls packets of FlightGear with NaN or "
+                    "infinite fields"
+                )
 
 
 def _fly(scenario, duration_s, live):
-    """flight.fly with ``live``; a person's Ctrl-C ends the run (kept) instead of raising."""
+    """flight.fly with ``live``; a person's Ctrl-C or a SIGTERM (a closed terminal, a
+    ``kill``) ends the run (kept) instead of raising."""
     if live.person is None:
         return flying.fly(scenario, duration_s=duration_s, live=live)
 
     def interrupt(signum, frame):
-        live.interrupted = True
+        live.interrupted = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
 
-    previous = signal.signal(signal.SIGINT, interrupt)
+    previous = {n: signal.signal(n, interrupt) for n in (signal.SIGINT, signal.SIGTERM)}
     try:
         return flying.fly(scenario, duration_s=duration_s, live=live)
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)

@@ -99,3 +99,11 @@ def test_allan_of_a_log_with_error_free_channels_fits_nothing_there(tmp_path, ma
     assert [f["channel"] for f in fits][:3] == ["gyro z1", "gyro z2", "gyro z3"]
     for f in fits[:5]:  # the gyros and accelerometers z1, z2 read exact constants
         assert [f[k] for k in ("white_fitted", "walk_fitted", "markov_sigma_fitted")] == [0, 0, 0]
+
+
+@pytest.mark.parametrize("command", ["corrupt", "gnss", "montecarlo"])
+def test_a_seed_of_thousands_of_digits_is_one_line(rest, run_cli, command):
+    runs = ["--runs", "3"] if command == "montecarlo" else []
+    status, _, err = run_cli(command, rest, *runs, "--seed", "7" * 5000)
+    assert status == 2
+    one_line(err, "--seed: expected a non-negative integer of at most 20 digits, found 5000")

@@ -11,6 +11,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
+    from ins_sim.cli.options import seed_value
     from ins_sim.practicum.classroom import DEFAULT_PRESET
     from ins_sim.sensors.presets import PRESETS
 
@@ -27,7 +28,9 @@ def configure(p):
         choices=tuple(PRESETS),
         help=f"sensor errors each variant draws (default {DEFAULT_PRESET})",
     )
-    p.add_argument(flag("seed"), type=int, default=0, help="the class's random seed (default 0)")
+    p.add_argument(
+        flag("seed"), type=seed_value, default=0, help="the class's random seed (default 0)"
+    )
     p.add_argument(
         flag("heading_step_deg"),
         type=float,

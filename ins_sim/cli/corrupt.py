@@ -9,10 +9,12 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_error_flags, add_run
+    from ins_sim.cli.options import add_error_flags, add_run, seed_value
 
     add_run(p)
-    p.add_argument(flag("seed"), type=int, default=0, help="seed of the random terms (default 0)")
+    p.add_argument(
+        flag("seed"), type=seed_value, default=0, help="seed of the random terms (default 0)"
+    )
     p.add_argument(
         flag("name"),
         help="NAME of imu-NAME.txt and of the settings in run.json "

@@ -14,7 +14,13 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_altimeter_flags, add_choice, add_error_flags, add_run
+    from ins_sim.cli.options import (
+        add_altimeter_flags,
+        add_choice,
+        add_error_flags,
+        add_run,
+        seed_value,
+    )
     from ins_sim.nav.config import Gravity, Vertical
 
     add_run(p)
@@ -27,7 +33,7 @@ def configure(p):
     )
     p.add_argument(
         flag("seed"),
-        type=int,
+        type=seed_value,
         default=0,
         help="seed S; realization k draws from (S, k) (default 0)",
     )

@@ -4,9 +4,24 @@ parameters.flag of the parameter it gives, so that an error naming the parameter
 flag."""
 
 import argparse
+import re
 from pathlib import Path
 
 from ins_sim.parameters import flag
+
+SEED_TEXT = re.compile(r"[+-]?[0-9]+\Z")
+
+
+def seed_value(text):
+    """A --seed flag's value: the int of a whole number, else the text itself; the command's
+    check (files.checks.check_seed, which bounds the digits) refuses what is no seed in one
+    line naming the flag, where argparse's refusal would print its usage and the whole text."""
+    if not SEED_TEXT.match(text):
+        return text
+    try:
+        return int(text)
+    except ValueError:  # beyond Python's 4300 digits
+        return text.lstrip("+")
 
 
 def add_run(p, what="run directory (default: the newest run under runs/)", name="path"):

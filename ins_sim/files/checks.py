@@ -44,12 +44,29 @@ def check_name(name, where, what="name"):
     return name
 
 
+MAX_SEED_DIGITS = 20
+"""Digits of the largest seed: 2**64 - 1 has 20; a seed of thousands of digits is no seed
+anyone means (and Python refuses to read integers past 4300 digits)."""
+
+
 def check_seed(seed, where, label=None):
     """``seed`` as an int if it is a non-negative integer (Python's or numpy's; the entropy of
     numpy.random.SeedSequence); else InputError naming ``where`` and ``label`` (if given)."""
+    prefix = f"{label}: " if label else ""
+    if isinstance(seed, str) and seed.isascii() and seed.isdigit():  # a flag's text, too long
+        raise InputError(
+            where,
+            f"{prefix}expected a non-negative integer of at most {MAX_SEED_DIGITS} digits, "
+            f"found {len(seed)} digits",
+        )
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        prefix = f"{label}: " if label else ""
         raise InputError(where, f"{prefix}expected a non-negative integer, found {shown(seed)}")
+    if seed >= 10**MAX_SEED_DIGITS:
+        raise InputError(
+            where,
+            f"{prefix}expected a non-negative integer of at most {MAX_SEED_DIGITS} digits, "
+            f"found {len(str(seed))} digits",
+        )
     return int(seed)
 
 

@@ -35,6 +35,7 @@ tokens = st.one_of(
     st.integers(-(10**20), 10**20).map(str),
     st.sampled_from(["nan", "-inf", "1e", "1e+", "+", "-", ".", "..5", "1,5", "1_0", "0x1a"]),
     st.sampled_from(["+.5", "5.", "-0", "1E-3", "١٢", "１", "ш", "t", "lat", "\u00a0", ""]),
+    st.sampled_from(["1e999", "-1e400", "1" * 400, "\x1b[2J", "\u202e", "\x00", "\u200c"]),
     st.text(max_size=6),
 )
 separators = st.sampled_from([" ", "\t", ",", ", ", " ,", ";", "  \t", "\u00a0", ""])
@@ -81,6 +82,7 @@ def check(data):
     except InputError as exc:
         message = str(exc)
         assert "\n" not in message and "\r" not in message, message
+        assert "\x1b" not in message and "\u202e" not in message, message
         assert WHERE.match(message), message
         return False
     table = result.frame.to_numpy()

@@ -129,3 +129,17 @@ def test_an_error_while_writing_names_the_target_not_the_temporary(tmp_path):
     with pytest.raises(InputError, match=f"^{target}/b.json: bad$"):
         with outputs.folder(target, "grade") as (staging, _):
             raise InputError(staging / "b.json", "bad")
+
+
+def test_a_folder_written_whole_cleans_up_and_names_its_target(tmp_path):
+    """atomic.directory (run directories, allan, montecarlo): a killed run's temporary beside
+    the folder is removed, and an error while writing names the folder's file."""
+    from ins_sim.files import atomic
+
+    target = tmp_path / "allan-x"
+    leftover = stale_temporary(target)
+    with pytest.raises(OSError) as caught:
+        with atomic.directory(target) as staging:
+            assert not leftover.exists()
+            raise OSError(errno.ENOSPC, "No space left on device", str(staging / "allan.csv"))
+    assert caught.value.filename == str(target / "allan.csv") and not target.exists()

@@ -176,8 +176,10 @@ def directory(path, replaceable=lambda existing: True):
     """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
 
     ``replaceable(path)`` says whether an existing ``path`` may be replaced (checked before
-    anything is written; InputError naming ``path`` otherwise). On an exception the temporary
-    folder is removed and ``path`` is left as it was. The folder gets 0777 less the umask.
+    anything is written; InputError naming ``path`` otherwise). The temporaries a killed run
+    left beside it are removed first (clean_leftovers). On an exception the temporary folder is
+    removed and ``path`` is left as it was, and an error names the file under ``path``, not
+    under the temporary (naming_target). The folder gets 0777 less the umask.
     """
     path = Path(path)
     if path.exists() and not (path.is_dir() and replaceable(path)):
@@ -186,13 +188,17 @@ def directory(path, replaceable=lambda existing: True):
             "exists and is not a folder this command may replace; remove it or give "
             f"{named('out')}",
         )
+    clean_leftovers(path.parent)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(
         tempfile.mkdtemp(prefix=f".{path.name}.{os.getpid()}.", suffix=TEMP_SUFFIX, dir=path.parent)
     )
     os.chmod(tmp, 0o777 & ~_umask())
     try:
-        yield tmp
+        try:
+            yield tmp
+        except (OSError, InputError) as exc:
+            raise naming_target(exc, tmp, path) from None
         with signals_held():
             if path.exists():
                 old = Path(
@@ -214,3 +220,19 @@ def directory(path, replaceable=lambda existing: True):
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+
+
+def naming_target(exc, staging, target):
+    """``exc`` (an OSError or an InputError) naming, instead of a path under the temporary
+    folder ``staging``, the same path under ``target``: a message names the target, never a
+    hidden temporary."""
+    if isinstance(exc, InputError):
+        where = exc.where if exc.parameter is None else None
+        if where and str(staging) in where:
+            return InputError(where.replace(str(staging), str(target)), exc.problem)
+        return exc
+    name = getattr(exc, "filename", None)
+    if name and str(name).startswith(str(staging)):
+        shown = target / Path(name).relative_to(staging)
+        return OSError(exc.errno, exc.strerror or str(exc), str(shown))
+    return exc

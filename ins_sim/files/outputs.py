@@ -286,7 +286,7 @@ def folder(target, command, *, force=False, inputs=(), earlier=None, planned=(),
         try:
             yield staging, written
         except (OSError, InputError) as exc:
-            raise _naming_target(exc, staging, target) from None
+            raise atomic.naming_target(exc, staging, target) from None
         staged = _staged(staging)
         check_not_inputs([target / n for n in staged], inputs)
         if legacy:
@@ -294,18 +294,3 @@ def folder(target, command, *, force=False, inputs=(), earlier=None, planned=(),
         written.kept = _commit(target, staging, command, own, force, guarded)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-
-
-def _naming_target(exc, staging, target):
-    """``exc`` (an OSError or an InputError) naming, instead of a path under ``staging``, the
-    same path under ``target``."""
-    if isinstance(exc, InputError):
-        where = exc.where if exc.parameter is None else None
-        if where and str(staging) in where:
-            return InputError(where.replace(str(staging), str(target)), exc.problem)
-        return exc
-    name = getattr(exc, "filename", None)
-    if name and str(name).startswith(str(staging)):
-        shown = target / Path(name).relative_to(staging)
-        return OSError(exc.errno, exc.strerror or str(exc), str(shown))
-    return exc

@@ -120,6 +120,18 @@ def test_a_bad_last_line_of_a_long_file_is_found_and_named(tmp_path):
         read_trajectory(path)
 
 
+def test_a_bad_last_line_does_not_hide_an_earlier_one(tmp_path):
+    """The last block is looked at first (to keep no rows of a file that will be refused), yet
+    the message names the first bad line, as the line-by-line pass does."""
+    path = tmp_path / "t.txt"
+    rows = [f"{180 + k / 100:.2f} 55.7 37.6 150.0\n" for k in range(200_000)]
+    rows[1234] = "181.00 55.7 37.6 1e999\n"
+    rows[-1] = "x\n"
+    path.write_text("".join(rows))
+    with pytest.raises(InputError, match=rf"^{path}:1235: column 4 is beyond the float"):
+        read_trajectory(path)
+
+
 def nested(depth):
     return "[" * depth + "]" * depth
 

@@ -178,13 +178,40 @@ def _parse_block(block, comma):
 def _read_table(path, first_line, offset, capacity):
     """The (n, 4 or 10) table of the data lines from ``first_line`` (at byte ``offset``):
     block by block (_blocks) by pandas' C parser, and a block it does not take by the careful
-    pass, line by line. A bad line is thus found where it is, with the memory of the rows
-    before it and the time of one careful block: a file of ten million rows with one bad last
-    line is refused at pandas' pace, with the memory of its table. ``capacity``: the file's
-    number of lines, a bound of its rows."""
+    pass, line by line, which names the first bad line. When the file's last block holds a bad
+    line (_last_block_is_bad, one block's work) the pass keeps no rows: a file of ten million
+    rows with one bad last line is refused at pandas' pace with the memory of one block.
+    ``capacity``: the file's number of lines, a bound of its rows."""
     with open(path, "rb") as f:
         f.seek(offset)
         comma = b"," in f.readline()
+    if _last_block_is_bad(path, offset, comma):
+        _scan(path, first_line, offset, comma, None)  # raises naming the first bad line
+    return _scan(path, first_line, offset, comma, capacity)
+
+
+def _last_block_is_bad(path, offset, comma):
+    """True if the last BLOCK_BYTES of the data (from a line's start, at or after ``offset``)
+    hold a line the careful pass refuses."""
+    size = path.stat().st_size
+    start = max(offset, size - BLOCK_BYTES)
+    with open(path, "rb") as f:
+        f.seek(start)
+        data = f.read()
+    if start > offset:
+        data = data[data.find(b"\n") + 1 :]
+    if not data.strip() or _parse_block(data, comma) is not None:
+        return False
+    try:
+        _careful_rows(path, enumerate(data.splitlines(keepends=True), start=1), 1)
+    except InputError:
+        return True
+    return False
+
+
+def _scan(path, first_line, offset, comma, capacity):
+    """The table of the data lines (_read_table), or with ``capacity`` None only their
+    checks: InputError naming the first bad line, else an empty table."""
     table, n, width, line = None, 0, None, first_line
     for block in _blocks(path, offset):
         part = _parse_block(block, comma)
@@ -194,8 +221,10 @@ def _read_table(path, first_line, offset, capacity):
         line += block.count(b"\n")
         if not len(part):
             continue
+        width = part.shape[1] if width is None else width
+        if capacity is None:
+            continue
         if table is None:
-            width = part.shape[1]
             table = np.empty((capacity, width))
         table[n : n + len(part)] = part
         n += len(part)

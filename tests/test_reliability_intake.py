@@ -132,6 +132,24 @@ def test_a_bad_last_line_does_not_hide_an_earlier_one(tmp_path):
         read_trajectory(path)
 
 
+@pytest.mark.parametrize("bad", [1, 777, 5001, 9999])
+def test_the_line_named_is_the_careful_passs(tmp_path, bad):
+    """Blocks that pandas does not take are halved down to a small piece for the careful pass:
+    the line named is the one the careful pass alone names, wherever it lies."""
+    from ins_sim.practicum import trajectory
+
+    path = tmp_path / "t.txt"
+    rows = [f"{180 + k / 100:.2f},55.7,37.6,150.0\n" for k in range(10_000)]
+    rows[bad] = rows[bad].replace(",150.0", ",150,0")
+    path.write_text("".join(rows))
+    with pytest.raises(InputError) as fast:
+        read_trajectory(path)
+    with pytest.raises(InputError) as careful:
+        trajectory.careful(path, 1)
+    assert str(fast.value) == str(careful.value)
+    assert str(fast.value).startswith(f"{path}:{bad + 1}: ")
+
+
 def nested(depth):
     return "[" * depth + "]" * depth
 

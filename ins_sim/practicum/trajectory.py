@@ -52,6 +52,8 @@ DATA_BYTES[np.frombuffer(b"0123456789+-.eE, \t\r\n", dtype=np.uint8)] = True
 BLOCK_BYTES = 1 << 22
 """Data read and parsed at a time (4 MiB, about 90 000 rows): the careful pass reads at most
 one block where pandas' parser stops."""
+CAREFUL_BYTES = 1 << 16
+"""Largest piece of a block the careful pass reads to name a bad line (about 1500 rows)."""
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 HEADER_SPLIT = re.compile(r"[\s,;]+")
 DECIMAL_COMMA = re.compile(r"[+-]?[0-9]*,[0-9]+\Z")
@@ -203,10 +205,29 @@ def _last_block_is_bad(path, offset, comma):
     if not data.strip() or _parse_block(data, comma) is not None:
         return False
     try:
-        _careful_rows(path, enumerate(data.splitlines(keepends=True), start=1), 1)
+        _rows_of(path, data, 1, 1, None, comma)
     except InputError:
         return True
     return False
+
+
+def _rows_of(path, block, line, first_line, width, comma):
+    """The table of ``block`` (whole lines from line number ``line``; rows of ``width``
+    columns, None: its first row's): by pandas' parser, or, where it does not take the block,
+    by halves, so that the careful pass reads only a piece of at most CAREFUL_BYTES around the
+    first bad line."""
+    part = _parse_block(block, comma)
+    if part is not None and (width is None or part.shape[1] == width):
+        return part
+    cut = block.rfind(b"\n", 0, len(block) // 2) + 1
+    if len(block) <= CAREFUL_BYTES or cut == 0:
+        numbered = enumerate(block.splitlines(keepends=True), start=line)
+        return _careful_rows(path, numbered, first_line, width)
+    head = _rows_of(path, block[:cut], line, first_line, width, comma)
+    width = head.shape[1] if width is None and len(head) else width
+    tail = _rows_of(path, block[cut:], line + block.count(b"\n", 0, cut), first_line, width, comma)
+    parts = [p for p in (head, tail) if len(p)] or [head]
+    return np.concatenate(parts)
 
 
 def _scan(path, first_line, offset, comma, capacity):
@@ -214,10 +235,7 @@ def _scan(path, first_line, offset, comma, capacity):
     checks: InputError naming the first bad line, else an empty table."""
     table, n, width, line = None, 0, None, first_line
     for block in _blocks(path, offset):
-        part = _parse_block(block, comma)
-        if part is None or (width is not None and part.shape[1] != width):
-            numbered = enumerate(block.splitlines(keepends=True), start=line)
-            part = _careful_rows(path, numbered, first_line, width)
+        part = _rows_of(path, block, line, first_line, width, comma)
         line += block.count(b"\n")
         if not len(part):
             continue

@@ -22,6 +22,7 @@ from ins_sim.analysis import allan_fit
 from ins_sim.analysis.allan import allan_deviation
 from ins_sim.files import imu_log, runs
 from ins_sim.files.imu_log import ImuLog
+from ins_sim.files.outputs import MANIFEST
 from ins_sim.flight.stationary import write_stationary_run
 from ins_sim.sensors.corrupt import corrupt_run
 from ins_sim.sensors.error_model import SensorErrors, corrupt_log
@@ -76,7 +77,7 @@ def test_the_command_writes_the_curve_and_the_table(tmp_path, capsys):
     corrupt_run(run, errors, 5, "noisy")
     assert cli.main(["allan", str(run), "--imu", "noisy"]) == 0
     out = run / "allan-noisy"
-    assert sorted(p.name for p in out.iterdir()) == [
+    assert sorted(p.name for p in out.iterdir() if p.name != MANIFEST) == [
         "allan.csv",
         "allan.html",
         "allan.json",

@@ -250,11 +250,14 @@ def test_bad_input_is_one_line(tmp_path, capsys, flags, message):
     assert sorted(p.name for p in run.iterdir()) == ["imu.txt", "run.json", "truth.csv"]
 
 
-def test_an_unrelated_folder_is_not_replaced(tmp_path, capsys):
+def test_an_unrelated_file_is_not_replaced(tmp_path, capsys):
+    """files.outputs: a stats.csv the Monte Carlo did not write is refused before any run."""
     run = stationary_run(tmp_path / "run", 10.0)
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "notes.txt").write_text("keep")
+    (tmp_path / "mine" / "stats.csv").write_text("mine too")
     assert cli.main(["montecarlo", str(run), "--runs", "3", "--out", str(tmp_path / "mine")]) == 2
-    assert "is not a Monte Carlo's folder" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "holds files this command did not write and would replace: stats.csv" in err
     assert (tmp_path / "mine" / "notes.txt").read_text() == "keep"
-    assert os.listdir(tmp_path / "mine") == ["notes.txt"]
+    assert sorted(os.listdir(tmp_path / "mine")) == ["notes.txt", "stats.csv"]

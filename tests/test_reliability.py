@@ -470,17 +470,17 @@ def test_a_flags_numbers_are_ascii_decimals_as_in_a_log(rest, capsys, value, run
     assert files_of(rest) == before
 
 
-def test_a_folder_a_command_may_not_replace_is_named_in_one_line(rest, capsys, tmp_path, run_cli):
-    """allan into a folder of someone else's files (the shared atomic.directory refuses it;
-    it used to print "ins_sim: : ... exists")."""
+def test_a_folder_of_someone_elses_files_keeps_them(rest, capsys, tmp_path, run_cli):
+    """allan into a folder of someone else's files: they are kept and named (files.outputs;
+    it used to print "ins_sim: : ... exists", then refused the folder whole)."""
     assert run_cli("corrupt", rest, "--preset", "tactical", "--name", "t")[0] == 0
     occupied = tmp_path / "occupied"
     occupied.mkdir()
     (occupied / "notes.txt").write_text("mine\n")
-    status, _, err = run_cli("allan", rest, "--imu", "t", "--out", occupied)
-    assert status == 2
-    one_line(err, f"ins_sim: {occupied}: exists and is not a folder this command may replace")
-    assert files_of(occupied) == ["notes.txt"]
+    status, out, _ = run_cli("allan", rest, "--imu", "t", "--out", occupied)
+    assert status == 0 and f"kept what {occupied} holds besides: notes.txt" in out
+    assert (occupied / "notes.txt").read_text() == "mine\n"
+    assert "allan.json" in files_of(occupied)
 
 
 def test_montecarlo_checks_the_altimeter_flags_as_navigate_does(rest, capsys, run_cli):

@@ -143,3 +143,20 @@ def test_a_folder_written_whole_cleans_up_and_names_its_target(tmp_path):
             assert not leftover.exists()
             raise OSError(errno.ENOSPC, "No space left on device", str(staging / "allan.csv"))
     assert caught.value.filename == str(target / "allan.csv") and not target.exists()
+
+
+def test_allan_again_keeps_a_note_and_refuses_a_foreign_output(tmp_path, make_run, run_cli):
+    run = make_run(tmp_path / "rest", duration_s=400.0)
+    assert run_cli("corrupt", run, "--preset", "consumer", "--name", "c")[0] == 0
+    out = run / "allan-c"
+    assert run_cli("allan", run, "--imu", "c")[0] == 0
+    (out / "notes.txt").write_text("mine")
+    status, printed, _ = run_cli("allan", run, "--imu", "c")
+    assert status == 0 and f"kept what {out} holds besides: notes.txt" in printed
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "allan.png").write_text("my picture")
+    status, _, err = run_cli("allan", run, "--imu", "c", "--out", other)
+    assert status == 2
+    one_line(err, "would replace: allan.png", "--force")
+    assert (other / "allan.png").read_text() == "my picture"

@@ -9,9 +9,9 @@ import numpy as np
 import pandas as pd
 
 from ins_sim.analysis.allan_log import CHANNELS, MIN_STATIONARY_S, UNITS, fit_log
-from ins_sim.app.outcome import Outcome, wrote_line
+from ins_sim.app.outcome import Outcome, kept_lines, wrote_line
 from ins_sim.exceptions import InputError, Parameter
-from ins_sim.files import atomic, checks, imu_log, runs, tables
+from ins_sim.files import checks, imu_log, outputs, runs, tables
 from ins_sim.inputs import run as run_input
 from ins_sim.report import allan_page, plots
 from ins_sim.sensors.error_model import errors_from_mapping
@@ -22,7 +22,7 @@ FILES = ("allan.csv", "allan.json", "allan.png", "allan.html")
 KIND = "ins_sim allan"
 
 
-def allan(run_dir, imu, out=None):
+def allan(run_dir, imu, out=None, force=False):
     """The Allan deviation of imu-NAME.txt of a run against its settings.
 
     Parameters
@@ -32,7 +32,10 @@ def allan(run_dir, imu, out=None):
     imu : str
         NAME of imu-NAME.txt (or that file's name), recorded in run.json's sensor_errors.
     out : str, Path or None
-        The folder to write (default RUN/allan-NAME).
+        The folder to write (default RUN/allan-NAME), by the rule of output folders
+        (files.outputs: what else it holds is kept).
+    force : bool
+        Replace files of someone else's where the outputs go.
 
     Returns
     -------
@@ -88,26 +91,28 @@ def allan(run_dir, imu, out=None):
         "allan.png": png,
         "allan.html": allan_page.html_page(fit, title, png, runs.IMU_NAME, dt_s).encode("utf-8"),
     }
-    with atomic.directory(out_dir, replaceable=_is_allan_dir) as tmp:
+    inputs = [run_dir / runs.IMU_NAME, inp.imu_path, settings_path]
+    with outputs.folder(
+        out_dir, "allan", force=force, inputs=inputs, earlier=_is_allan_dir, planned=FILES
+    ) as (tmp, written):
         for file_name_out in FILES:
             (tmp / file_name_out).write_bytes(files[file_name_out])
-    return table, tuple(out_dir / f for f in FILES)
+    return table, tuple(out_dir / f for f in FILES), written.kept
 
 
 def _is_allan_dir(path):
-    """An earlier allan output (allan.json of KIND) or an empty folder may be replaced."""
+    """An earlier allan output from before manifests (allan.json of KIND; files.outputs)."""
     path = Path(path)
-    if not any(path.iterdir()):
-        return True
     try:
         return tables.read_json(path / "allan.json").get("kind") == KIND
     except (InputError, OSError):
         return False
 
 
-def run(run_dir=None, *, imu, out=None):
+def run(run_dir=None, *, imu, out=None, force=False):
     """The ``allan`` command: allan() of the run (default: the newest) and its fit table."""
     run_dir = runs.latest_run() if run_dir is None else run_dir
-    table, written = allan(run_dir, imu, out=out)
+    table, written, kept = allan(run_dir, imu, out=out, force=force)
     shown = table.to_string(index=False, float_format=lambda x: f"{x:.4g}")
-    return Outcome([*shown.split("\n"), wrote_line(written)], written)
+    folder = written[0].parent
+    return Outcome([*shown.split("\n"), wrote_line(written), *kept_lines(folder, kept)], written)

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from ins_sim.analysis.covariance import covariance_model
-from ins_sim.app.outcome import Outcome, Status, wrote_line
+from ins_sim.app.outcome import Outcome, Status, kept_lines, wrote_line
 from ins_sim.exceptions import InputError, Parameter, named
-from ins_sim.files import atomic, checks, imu_log, runs, tables
+from ins_sim.files import checks, imu_log, outputs, runs, tables
 from ins_sim.inputs import run as run_input
 from ins_sim.montecarlo import engine, statistics
 from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS, Campaign
@@ -28,6 +28,8 @@ from ins_sim.sensors.error_model import errors_to_mapping
 from ins_sim.version import __version__
 
 KIND = "ins_sim montecarlo"
+OUTPUT_FILES = ("stats.csv", "runs.parquet", "summary.json")
+REPORT_FILES = ("montecarlo.html", "montecarlo.png")
 LONG_FLIGHT_S = 3600.0
 """Flights navigated longer than this are kept every LONG_STEP_S, the others every STEP_S."""
 STEP_S, LONG_STEP_S = 1.0, 10.0
@@ -44,15 +46,14 @@ class MonteCarloResult:
     summary: dict
     written: tuple
     resumed_runs: int
+    kept: tuple = ()
 
 
 def is_montecarlo_dir(path):
-    """True for a folder a Monte Carlo may replace: an earlier one's output, or empty."""
+    """True for a Monte Carlo's output from before manifests (files.outputs)."""
     path = Path(path)
     if not path.is_dir():
         return False
-    if not any(path.iterdir()):
-        return True
     summary = path / "summary.json"
     try:
         return summary.is_file() and tables.read_json(summary).get("kind") == KIND
@@ -85,6 +86,7 @@ def monte_carlo(
     resume=False,
     report=True,
     progress=None,
+    force=False,
 ):
     """Run a Monte Carlo of the sensor errors ``errors`` on a run and write its results.
 
@@ -113,6 +115,9 @@ def monte_carlo(
         The cluster: a LocalCluster of ``workers`` processes on 127.0.0.1 (dashboard on
         127.0.0.1:dashboard_port if given), or the scheduler at "tcp://HOST:PORT", or a
         distributed.Client of the caller's.
+    force : bool
+        Replace files of someone else's in the output folder where the outputs go (files.outputs:
+        other files there are kept).
     resume : bool
         Take the batches an interrupted run of the same settings left.
     report : bool
@@ -145,10 +150,9 @@ def monte_carlo(
         raise InputError(run_dir, f"a Monte Carlo scores against {runs.TRUTH_NAME}: none here")
     config = config.with_align_s(inp.align_s)
     out_dir = Path(out) if out is not None else Path(run_dir) / f"montecarlo-{name}"
-    if out_dir.exists() and not is_montecarlo_dir(out_dir):
-        raise InputError(
-            out_dir, f"exists and is not a Monte Carlo's folder; remove it or give {named('out')}"
-        )
+    planned = [*OUTPUT_FILES, *(REPORT_FILES if report else ())]
+    inputs = [inp.imu_path, inp.truth_path, Path(run_dir) / runs.SETTINGS_NAME]
+    outputs.check_target(out_dir, "montecarlo", planned, inputs, force, earlier=is_montecarlo_dir)
     log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
     truth = tables.read_csv(inp.truth_path)
     at_samples = truth.iloc[
@@ -246,7 +250,14 @@ def monte_carlo(
             png = png_bytes(page.figure(stats, series, title))
             files["montecarlo.html"] = page.html_page(summary, png, title).encode("utf-8")
             files["montecarlo.png"] = png
-        with atomic.directory(out_dir, replaceable=is_montecarlo_dir) as tmp:
+        with outputs.folder(
+            out_dir,
+            "montecarlo",
+            force=force,
+            inputs=inputs,
+            earlier=is_montecarlo_dir,
+            planned=planned,
+        ) as (tmp, written):
             for file_name, data in files.items():
                 (tmp / file_name).write_bytes(data)
         batches.remove()
@@ -258,6 +269,7 @@ def monte_carlo(
         summary=summary,
         written=tuple(out_dir / f for f in files),
         resumed_runs=resumed,
+        kept=tuple(written.kept),
     )
 
 
@@ -299,5 +311,6 @@ def run(run_dir=None, *, n_runs, errors, progress=None, **settings):
         f"{computed / wall_s:.2f} runs/s",
         *end_lines(result.summary),
         wrote_line(result.written),
+        *kept_lines(result.out_dir, list(result.kept)),
     ]
     return Outcome(lines, result.written)

@@ -18,6 +18,7 @@ def configure(p):
         add_altimeter_flags,
         add_choice,
         add_error_flags,
+        add_force,
         add_run,
         seed_value,
     )
@@ -68,6 +69,7 @@ def configure(p):
         flag("name"), help="NAME of the folder montecarlo-NAME (default: the preset, else custom)"
     )
     p.add_argument(flag("out"), type=Path, help="folder to write instead of RUN/montecarlo-NAME")
+    add_force(p, "the Monte Carlo's files")
     p.add_argument(
         flag("resume"),
         action="store_true",
@@ -110,6 +112,7 @@ def run(args):
             dashboard_port=args.dashboard_port,
             resume=args.resume,
             report=not args.no_report,
+            force=args.force,
         )
     finally:
         close()

@@ -240,6 +240,23 @@ class Written:
     kept = ()
 
 
+def check_target(target, command, planned=(), inputs=(), force=False, earlier=None):
+    """The checks folder() makes before any work, for a command to make them before its own:
+    InputError if ``target`` is not a folder, if a ``planned`` file is an input, or would
+    replace a file the command did not write (without ``force``). Returns (the manifest's
+    entries, whether ``target`` is an output of before manifests)."""
+    target = Path(target)
+    if target.is_symlink() or (target.exists() and not target.is_dir()):
+        raise InputError(target, f"exists and is not a folder; write elsewhere with {named('out')}")
+    own = _manifest(target, command) if target.is_dir() else {}
+    legacy = not own and target.is_dir() and earlier is not None and earlier(target)
+    planned = list(planned)
+    check_not_inputs([target / n for n in planned], inputs)
+    if planned and not force and not legacy:
+        refuse_losses(target, [(n, _occupied(target, n)) for n in planned], own)
+    return own, legacy
+
+
 @contextlib.contextmanager
 def folder(target, command, *, force=False, inputs=(), earlier=None, planned=(), guarded=None):
     """Yield (a staging folder, Written): files written under the staging folder are put into
@@ -265,16 +282,9 @@ def folder(target, command, *, force=False, inputs=(), earlier=None, planned=(),
         bytes, nor removed, without ``force`` (a grade: refuse_replacing).
     """
     target = Path(target)
-    if target.is_symlink() or (target.exists() and not target.is_dir()):
-        raise InputError(target, f"exists and is not a folder; write elsewhere with {named('out')}")
+    own, legacy = check_target(target, command, planned, inputs, force, earlier)
     atomic.clean_leftovers(target.parent)
     atomic.clean_leftovers(target)
-    own = _manifest(target, command) if target.is_dir() else {}
-    legacy = not own and target.is_dir() and earlier is not None and earlier(target)
-    planned = list(planned)
-    check_not_inputs([target / n for n in planned], inputs)
-    if planned and not force and not legacy:
-        refuse_losses(target, [(n, _occupied(target, n)) for n in planned], own)
     target.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(
         tempfile.mkdtemp(

@@ -90,7 +90,7 @@ def test_class_flags_are_checked_before_any_flight(tmp_path, run_cli, flags, wor
 
 def test_allan_of_a_log_with_error_free_channels_fits_nothing_there(tmp_path, make_run, run_cli):
     """The README's vbias log: a constant bias on z3 and nothing else, so every channel reads
-    a constant; their Allan deviations are zero and the fit says so."""
+    a constant; their Allan deviations are zero and the fit detects no term there."""
     run = make_run(tmp_path / "rest", duration_s=400.0)
     assert run_cli("corrupt", run, "--accel-bias-mps2", "0,0,0.0098", "--name", "vbias")[0] == 0
     status, _, err = run_cli("allan", run, "--imu", "vbias")
@@ -98,7 +98,7 @@ def test_allan_of_a_log_with_error_free_channels_fits_nothing_there(tmp_path, ma
     fits = json.loads((run / "allan-vbias" / "allan.json").read_text())["fits"]
     assert [f["channel"] for f in fits][:3] == ["gyro z1", "gyro z2", "gyro z3"]
     for f in fits[:5]:  # the gyros and accelerometers z1, z2 read exact constants
-        assert [f[k] for k in ("white_fitted", "walk_fitted", "markov_sigma_fitted")] == [0, 0, 0]
+        assert [f[k] for k in ("white_fitted", "walk_fitted", "markov_sigma_fitted")] == [None] * 3
 
 
 @pytest.mark.parametrize("command", ["corrupt", "gnss", "montecarlo"])

@@ -88,15 +88,15 @@ def test_grading_again_keeps_extra_files_and_an_earlier_grade(rest, tmp_path, ru
     assert run_cli("grade", rest, trajectory, "--out", out)[0] == 0
     (out / "remarks.txt").write_text("seen in class")
     grade_json = (out / "grade.json").read_bytes()
-    assert run_cli("grade", rest, trajectory, "--out", out)[0] == 0, "same grade: same bytes"
     trajectory.write_text("t lat lon h\n180.0 55.7 37.6 150.0\n180.01 55.7 37.6 160.0\n")
     status, _, err = run_cli("grade", rest, trajectory, "--out", out)
     assert status == 2
-    one_line(err, f"{out}: holds an earlier grade that this one differs from: grade.json")
+    one_line(err, f"{out}: holds an earlier grade", "--force")
     assert (out / "grade.json").read_bytes() == grade_json
     status, printed, _ = run_cli("grade", rest, trajectory, "--out", out, "--force")
     assert status == 0 and f"kept what {out} holds besides: remarks.txt" in printed
     assert (out / "remarks.txt").read_text() == "seen in class"
+    assert (out / "grade.json").read_bytes() != grade_json
 
 
 def test_export_never_writes_over_its_input_nor_one_file_twice(rest, tmp_path, run_cli):

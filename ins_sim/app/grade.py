@@ -18,8 +18,8 @@ def run(first, second, *, imu=None, criteria=None, out=None, force=False):
     """Grade the trajectory file ``second`` against the run ``first`` (the log ``imu``
     the student was given), or, when ``first`` is a class folder, the folder of submissions
     ``second``; with the criteria file ``criteria`` (default: the packaged one) into
-    ``out`` (files.outputs: an earlier grade this one differs from is replaced only with
-    ``force``)."""
+    ``out`` (files.outputs: what else the folder holds is kept); an earlier grade is
+    replaced only with ``force``."""
     if is_class(first):
         if imu is not None:
             raise InputError(Parameter("imu"), "a class's roster names each student's log")

@@ -6,6 +6,7 @@ from ins_sim.parameters import flag
 
 EXAMPLES = """examples:
   %(prog)s runs/takeoff ivanov.txt --imu tactical     # the criteria, PASS or FAIL
+  %(prog)s runs/takeoff ivanov.txt --force            # grade again over ivanov-grade/
   %(prog)s class submissions                          # every student's file, one table
 """
 
@@ -38,7 +39,7 @@ def configure(p):
     )
     from ins_sim.cli.options import add_force
 
-    add_force(p, "the grades")
+    add_force(p, "the grades (an earlier grade is never replaced without it)")
 
 
 def run(args):

@@ -271,3 +271,13 @@ def test_fuzz_criteria_reads_or_refuses(tmp_path_factory, text):
 def test_csv_cells_keep_their_text_after_neutralising():
     for text in ["=HYPERLINK(x)", "+1+2", "@SUM(1)", "-x", "'q", "-1.5", "Иванов"]:
         assert tables.from_spreadsheet_cell(tables.spreadsheet_cell(text)) == text
+
+
+@pytest.mark.parametrize("value", ["1e999", "1" * 60])
+def test_a_start_point_beyond_the_floats_is_one_line(tmp_path, value):
+    from ins_sim.files.start_file import read_start
+
+    path = tmp_path / "start.txt"
+    path.write_text(f"lat_deg = {value}\n")
+    with pytest.raises(InputError, match=rf"^{path}:1: key lat_deg: .* no finite number"):
+        read_start(path)

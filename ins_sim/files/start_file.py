@@ -13,11 +13,13 @@ Every key is required once; the numbers are ASCII decimals (bounded.NUMBER). ``n
 HANDOUT/`` reads it where a run directory has run.json (as_settings).
 """
 
+import math
 from pathlib import Path
 
 from ins_sim.exceptions import InputError
 from ins_sim.files import checks
 from ins_sim.files.bounded import NUMBER, read_settings_text
+from ins_sim.files.intake import MAX_NUMBER_CHARS
 
 START_NAME = "start.txt"
 KEYS = {
@@ -73,6 +75,12 @@ def read_start(path, limits=None):
         if not NUMBER.match(value):
             raise InputError(where, f"key {key}: expected a number, found {checks.shown(value)}")
         values[key], lines[key] = float(value), number
+        if len(value) > MAX_NUMBER_CHARS or not math.isfinite(values[key]):
+            raise InputError(
+                where,
+                f"key {key}: {checks.shown(value)} is no finite number of at most "
+                f"{MAX_NUMBER_CHARS} characters",
+            )
         if limits and key in limits:
             checks.number(values[key], where, f"key {key}", *limits[key])
     missing = [key for key in KEYS if key not in values]

@@ -89,6 +89,11 @@ def test_the_wheel_holds_every_subpackage_and_the_data(installed):
     assert "ins_sim/practicum/criteria.yaml" in names
     assert {"ins_sim/docs/algorithms.md", "ins_sim/docs/conventions.md"} <= names  # a hand-out's
     assert "ins_sim/nav/egm96-1deg.npy" in names  # the geoid of exported heights
+    templates = {
+        f"ins_sim/report/templates/{p.name}"
+        for p in (ROOT / "ins_sim" / "report" / "templates").glob("*.html")
+    }
+    assert len(templates) == 2 and templates <= names  # the pages' layout and parts
 
 
 def _read_only(package):

@@ -188,7 +188,14 @@ def standard_errors(curve, channel, x, time_s):
 
 def fit(curve, channel, dt_s, duration_s):
     """Fit the model to one channel of a Curve, dropping the terms not detected (the
-    module's docstring)."""
+    module's docstring). A channel whose Allan deviation is zero at every tau (a log without
+    errors on it: a constant reading) detects no term; the taus where it is zero are left out
+    of the relative fit otherwise."""
+    seen = curve.adev[:, channel] > 0.0
+    if not seen.any():
+        return Fit(0.0, 0.0, 0.0, None, 0.0, detected={term: False for term in TERMS})
+    if not seen.all():
+        curve = Curve(curve.tau_s[seen], curve.adev[seen], curve.half_width[seen])
     times = np.logspace(np.log10(2.0 * dt_s), np.log10(duration_s / 3.0), TIME_GRID)
     allowed = list(range(len(TERMS)))
     while True:

@@ -4,7 +4,7 @@ practicum.class_grades)."""
 
 from pathlib import Path
 
-from ins_sim.app.outcome import Outcome, wrote_line
+from ins_sim.app.outcome import Outcome, kept_lines, wrote_line
 from ins_sim.exceptions import InputError, Parameter
 from ins_sim.practicum import class_grades, classroom, grade
 
@@ -18,13 +18,17 @@ def run(first, second, *, imu=None, criteria=None, out=None, force=False):
     """Grade the trajectory file ``second`` against the run ``first`` (the log ``imu``
     the student was given), or, when ``first`` is a class folder, the folder of submissions
     ``second``; with the criteria file ``criteria`` (default: the packaged one) into
-    ``out``; a single grade replaces an earlier one only with ``force``."""
+    ``out`` (files.outputs: what else the folder holds is kept); an earlier grade is
+    replaced only with ``force``."""
     if is_class(first):
         if imu is not None:
             raise InputError(Parameter("imu"), "a class's roster names each student's log")
-        lines, written = class_grades.grade_class(first, second, criteria=criteria, out=out)
+        lines, written, kept = class_grades.grade_class(
+            first, second, criteria=criteria, out=out, force=force
+        )
     else:
-        _, lines, written = grade.grade_files(
+        _, lines, written, kept = grade.grade_files(
             first, second, imu=imu, criteria=criteria, out=out, force=force
         )
-    return Outcome([*lines, wrote_line(written)], written)
+    folder = written[0].parent
+    return Outcome([*lines, wrote_line(written), *kept_lines(folder, kept)], written)

@@ -11,6 +11,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
+    from ins_sim.cli.options import seed_value
     from ins_sim.practicum.classroom import DEFAULT_PRESET
     from ins_sim.sensors.presets import PRESETS
 
@@ -27,7 +28,9 @@ def configure(p):
         choices=tuple(PRESETS),
         help=f"sensor errors each variant draws (default {DEFAULT_PRESET})",
     )
-    p.add_argument(flag("seed"), type=int, default=0, help="the class's random seed (default 0)")
+    p.add_argument(
+        flag("seed"), type=seed_value, default=0, help="the class's random seed (default 0)"
+    )
     p.add_argument(
         flag("heading_step_deg"),
         type=float,
@@ -41,6 +44,9 @@ def configure(p):
         help="for a scenario: stop this many seconds of flight after the alignment, s",
     )
     p.add_argument(flag("out"), type=Path, required=True, help="class folder to write")
+    from ins_sim.cli.options import add_force
+
+    add_force(p, "the class's files")
 
 
 def run(args):
@@ -55,4 +61,5 @@ def run(args):
         seed=args.seed,
         heading_step_deg=args.heading_step_deg,
         duration_s=args.duration_s,
+        force=args.force,
     )

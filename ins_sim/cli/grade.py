@@ -37,11 +37,9 @@ def configure(p):
         help="folder to write (default: STEM-grade beside the trajectory; grades/ in the class "
         "folder)",
     )
-    p.add_argument(
-        flag("force"),
-        action="store_true",
-        help="replace the grade already in the folder (a grade is never replaced without it)",
-    )
+    from ins_sim.cli.options import add_force
+
+    add_force(p, "the grades (an earlier grade is never replaced without it)")
 
 
 def run(args):

@@ -14,7 +14,14 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_altimeter_flags, add_choice, add_error_flags, add_run
+    from ins_sim.cli.options import (
+        add_altimeter_flags,
+        add_choice,
+        add_error_flags,
+        add_force,
+        add_run,
+        seed_value,
+    )
     from ins_sim.nav.config import Gravity, Vertical
 
     add_run(p)
@@ -27,7 +34,7 @@ def configure(p):
     )
     p.add_argument(
         flag("seed"),
-        type=int,
+        type=seed_value,
         default=0,
         help="seed S; realization k draws from (S, k) (default 0)",
     )
@@ -62,6 +69,7 @@ def configure(p):
         flag("name"), help="NAME of the folder montecarlo-NAME (default: the preset, else custom)"
     )
     p.add_argument(flag("out"), type=Path, help="folder to write instead of RUN/montecarlo-NAME")
+    add_force(p, "the Monte Carlo's files")
     p.add_argument(
         flag("resume"),
         action="store_true",
@@ -104,6 +112,7 @@ def run(args):
             dashboard_port=args.dashboard_port,
             resume=args.resume,
             report=not args.no_report,
+            force=args.force,
         )
     finally:
         close()

@@ -359,9 +359,11 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None, for
 
     Returns
     -------
-    (Grade, list of str, list of Path)
-        The grade, what the command prints and the files written.
+    (Grade, list of str, list of Path, list of str)
+        The grade, what the command prints, the files written and the entries of ``out``
+        kept (files.outputs: other files there are kept, the run's files never written over).
     """
+    from ins_sim.files import outputs
     from ins_sim.practicum.criteria import load_criteria
 
     path = Path(trajectory_path)
@@ -383,10 +385,20 @@ def grade_files(run_dir, trajectory_path, imu=None, criteria=None, out=None, for
         if best is not None:
             line = looks_like_line(best, met, len(result.criteria))
             result.document["diagnosis"].insert(0, line)
-    files = {out / name: data for name, data in grade_bytes(key, result).items()}
-    atomic.write_files(files)
+    files = grade_bytes(key, result)
+    run_dir = Path(run_dir)
+    inputs = [path, key.imu_path, run_dir / runs.TRUTH_NAME, run_dir / runs.SETTINGS_NAME]
+    with outputs.folder(
+        out,
+        "grade",
+        force=force,
+        inputs=inputs,
+        earlier=lambda folder: (folder / GRADE_FILES["json"]).is_file(),
+        planned=list(files),
+    ) as (tmp, written):
+        atomic.write_files({tmp / name: data for name, data in files.items()})
     replaced = [f"replaced the grade {out} held before: {earlier}"] if earlier else []
-    return result, grade_lines(result) + replaced, list(files)
+    return result, grade_lines(result) + replaced, [out / name for name in files], written.kept
 
 
 def cell(value):

@@ -74,7 +74,7 @@ def test_wrong_type_names_the_unit_expected(tmp_path):
         (lambda d: d["phases"][1].update(alt_m=100), "key phases[1].alt_m: 100 m is outside"),
         (
             lambda d: d.update(align_s=60),
-            "key align_s: 60 s is outside [180, inf] s (the manual aligns for 3 minutes or more)",
+            "key align_s: 60 s is outside [180, 1e+06] s (the manual aligns for 3 minutes or more)",
         ),
         (
             lambda d: d["phases"].append(

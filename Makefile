@@ -40,6 +40,10 @@ studies: $(STAMP)
 	$(BIN)/python -m ins_sim study budget runs/cruise-1h --preset tactical
 	$(BIN)/python -m ins_sim navigate runs/cruise-1h --gravity jsbsim
 	cp runs/cruise-1h/report.png docs/report-cruise-1h.png
+	$(BIN)/python -m ins_sim corrupt runs/cruise-1h --preset tactical --seed 4 --name tactical15 \
+	  --gyro-scale-factor-ppm 0,0,0 --gyro-misalignment-rad 0,0,0,0,0,0,0,0,0 \
+	  --accel-scale-factor-ppm 0,0,0 --accel-misalignment-rad 0,0,0,0,0,0,0,0,0
+	$(BIN)/python -m ins_sim study outage runs/cruise-1h --imu imu-tactical15.txt
 
 clean:
 	rm -rf $(VENV) runs build *.egg-info

@@ -11,10 +11,11 @@ from ins_sim.studies import STUDIES, USE_A_FLIGHT, common
 DEFAULT_OUT = Path("docs/studies")
 
 
-def run(name, run_dir=None, *, preset=None, out=DEFAULT_OUT):
+def run(name, run_dir=None, *, preset=None, imu=None, gnss=None, out=DEFAULT_OUT):
     """Run the study ``name`` (a name of studies.STUDIES) on ``run_dir`` where it studies a
-    flight (studies.USE_A_FLIGHT), with the sensor ``preset`` of the budget; write NAME.csv,
-    NAME.png and NAME.md into ``out``."""
+    flight (studies.USE_A_FLIGHT), with the sensor ``preset`` of the budget, the corrupted
+    log ``imu`` and the GNSS settings ``gnss`` of the outage study; write NAME.csv, NAME.png
+    and NAME.md into ``out``."""
     if name not in STUDIES:
         raise InputError(
             Parameter("name"), f"unknown study {name!r}; expected one of {', '.join(STUDIES)}"
@@ -29,8 +30,13 @@ def run(name, run_dir=None, *, preset=None, out=DEFAULT_OUT):
         raise InputError(
             Parameter("preset"), f"study {name} takes no sensor preset; study budget does"
         )
+    given = {key: value for key, value in (("imu", imu), ("gnss", gnss)) if value is not None}
+    if given and name != "outage":
+        raise InputError(
+            Parameter(next(iter(given))), f"study {name} takes no log or GNSS; study outage does"
+        )
     module = importlib.import_module(f"ins_sim.studies.{name}")
-    result = module.run(run_dir, **({} if preset is None else {"preset": preset}))
+    result = module.run(run_dir, **({} if preset is None else {"preset": preset}), **given)
     written = common.write(result, Path(out))
     lines = [result.table.to_string(index=False), *(f"wrote {path}" for path in written)]
     return Outcome(lines, written)

@@ -8,6 +8,7 @@ EXAMPLES = """examples:
   %(prog)s vertical                          # docs/studies/vertical.{csv,png,md}
   %(prog)s budget runs/cruise-1h --preset tactical
   %(prog)s position runs/cruise-1h --out /tmp/studies
+  %(prog)s outage runs/cruise-1h --imu imu-tactical.txt
 """
 
 
@@ -27,6 +28,16 @@ def configure(p):
         help="study budget: the sensor preset of its last line (default tactical)",
     )
     p.add_argument(
+        flag("imu"),
+        metavar="FILE",
+        help="study outage: the corrupted log of the run (default: its only imu-NAME.txt)",
+    )
+    p.add_argument(
+        flag("gnss"),
+        metavar="NAME",
+        help="study outage: the receiver of run.json's gnss.NAME (default: the gnss defaults)",
+    )
+    p.add_argument(
         flag("out"),
         type=Path,
         default=Path("docs/studies"),
@@ -37,4 +48,6 @@ def configure(p):
 def run(args):
     from ins_sim.app import study
 
-    return study.run(args.name, args.run_dir, preset=args.preset, out=args.out)
+    return study.run(
+        args.name, args.run_dir, preset=args.preset, imu=args.imu, gnss=args.gnss, out=args.out
+    )

@@ -4,6 +4,6 @@ Every study puts a simulation beside its closed form and writes a table (CSV), a
 (PNG) and a markdown page with the derivation and the numbers (see ``page.py``).
 """
 
-STUDIES = ("alignment", "latitude", "attitude", "vertical", "position", "budget")
-USE_A_FLIGHT = ("attitude", "position", "budget")
+STUDIES = ("alignment", "latitude", "attitude", "vertical", "position", "budget", "outage")
+USE_A_FLIGHT = ("attitude", "position", "budget", "outage")
 """The studies that take a run directory (a flight); the others work at rest, from the formulas."""

@@ -108,10 +108,10 @@ def gnss_path_of(inp, gnss):
             f"no GNSS fixes named {text!r}: {path} does not exist (make them with the gnss "
             f"command, named {text!r}, or give a GNSS file)",
         )
-    return path, text if text in _records(inp) else None
+    return path, text if text in gnss_records(inp) else None
 
 
-def _records(inp):
+def gnss_records(inp):
     """run.json's gnss mapping (sensors.gnss.record per NAME); {} without one."""
     recorded = inp.settings.get("gnss") if inp.run_dir is not None else None
     if recorded is None:
@@ -128,7 +128,7 @@ def _recorded_name(inp, path):
     """The run.json name of a GNSS file given by its path, when it is the run's file."""
     if inp.run_dir is None or path.resolve().parent != inp.run_dir.resolve():
         return None
-    for name, entry in _records(inp).items():
+    for name, entry in gnss_records(inp).items():
         if isinstance(entry, dict) and entry.get("file") == path.name:
             return name
     return None
@@ -173,7 +173,7 @@ def gnss_settings(inp, gnss, gnss_sigma_m=None, gnss_vel_sigma_mps=None):
     arm, latency_s, unmodelled, source = (0.0, 0.0, 0.0), 0.0, (), f"{path.name}, no record"
     if name is not None:
         settings_path = inp.run_dir / runs.SETTINGS_NAME
-        entry = _records(inp)[name]
+        entry = gnss_records(inp)[name]
         record = entry.get("settings") if isinstance(entry, dict) else None
         receiver = settings_from_mapping(
             record, settings_path, label=lambda key: f"key gnss.{name}.settings.{key}"

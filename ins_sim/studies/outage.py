@@ -163,7 +163,7 @@ def _receiver(inp, gnss):
     if gnss is None:
         return GnssSettings(), seed
     checks.check_name(gnss, Parameter("gnss"), "GNSS name")
-    recorded = aiding._records(inp)
+    recorded = aiding.gnss_records(inp)
     if gnss not in recorded or not isinstance(recorded[gnss], dict):
         raise InputError(
             Parameter("gnss"),
@@ -304,6 +304,8 @@ ends, and their ratio (units in the names: m, m/s, arcmin):
 
 {markdown_table(table, ".3g")}
 
+{_findings(table)}
+
 Context, not a comparison: KF-GINS's paper (GPS Solutions 29:202, 2025, Table 2)
 quotes for this protocol on three open-sky car runs with a navigation-grade IMU (Leador-A15:
 0.003 deg/sqrt(h), 0.027 deg/h) RMS largest drifts of 0.647 m horizontal, 0.587 m in height
@@ -313,3 +315,18 @@ tactical one; what this study adds is the filter's own sigma beside the drift.
 
 The outages one by one are in the figure; the per-phasing table is `outage.csv`.
 """
+
+
+def _findings(table):
+    """A sentence on the overall ratios of ``table`` (summary)."""
+    overall = table.iloc[-1]
+    ratios = ", ".join(
+        f"{name} {overall[f'ratio_{name}']:.2f}" for name, _columns, _unit in QUANTITIES
+    )
+    spread = 1.0 / np.sqrt(2.0 * 2.0 * overall["outages"])
+    return (
+        f"Over all {int(overall['outages'])} outages the ratios are {ratios}; the sampling "
+        f"spread alone of a two-dimensional error over these outages is {100.0 * spread:.0f} %. "
+        "A filter told a better IMU than the log's is far outside: in tests/test_study_outage.py "
+        "one told the navigation preset on a tactical log shows ratios near 100."
+    )

@@ -42,7 +42,7 @@ PHASES_S = (0.0, 60.0, 120.0)
 CONVERGE_S = 300.0
 """GNSS-aided time after the alignment interval before the first period (s)."""
 QUANTITIES = (
-    # (name, error columns, sigma columns, unit)
+    # (name, error columns, unit)
     ("horizontal", ("north_m", "east_m"), "m"),
     ("vertical", ("up_m",), "m"),
     ("velocity", ("v_east_mps", "v_north_mps"), "mps"),

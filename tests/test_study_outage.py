@@ -4,7 +4,8 @@ alignment at rest, a run-up and S-turns), with the tactical model's matched part
 counted again from the fixes' gaps; each outage's largest drift recomputed here from the
 navigation and the truth (tests/filter_mc.py's errors_of, not scoring.nav_errors); the ratio
 RMS drift / RMS sigma near 1 for the matched filter, and far above it for a filter told a
-navigation-grade IMU (the check can fail). Then the command's one-line errors."""
+navigation-grade IMU (the check can fail). Then the command's one-line errors, and a receiver
+recorded in run.json (``--gnss NAME``) reaching the page with its seed."""
 
 import numpy as np
 import pytest
@@ -108,3 +109,23 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, make_run, run_cli):
     assert not (tmp_path / "out").exists()
     status, _out, err = run_cli("study", "budget", run, "--imu", "imu-tactical.txt")
     assert status == 2 and "--imu" in err, err
+
+
+@pytest.mark.slow
+def test_the_receiver_of_a_recorded_gnss_name(tmp_path, make_run, run_cli):
+    from ins_sim.app import gnss as gnss_app
+
+    run = make_run(tmp_path / "run", duration_s=720.0)
+    gnss_app.write_gnss(
+        run, GnssSettings(sigma_m=(1.5, 2.5), vel_sigma_mps=0.04), seed=3, name="rx"
+    )
+    corrupt_app.run(
+        run, errors=errors_from_mapping({"preset": "tactical"}, "test"), seed=1, preset="tactical"
+    )
+    status, _out, err = run_cli("study", "outage", run, "--gnss", "rx", "--out", tmp_path / "out")
+    assert status == 0, err
+    page = (tmp_path / "out" / "outage.md").read_text()
+    assert "run.json gnss.rx" in page and "white 1.5 m horizontal and 2.5 m" in page
+    assert "seed 3" in page and "scale factors and misalignments are not among" in page
+    table = np.genfromtxt(tmp_path / "out" / "outage.csv", delimiter=",", names=True, dtype=None)
+    assert list(table["outages"]) == [1, 1, 1, 3]

@@ -42,8 +42,8 @@ import pandas as pd
 from compare_pyins import _pyins
 
 from ins_sim import api
-from ins_sim.constants import DEG_RAD, HOUR_S, SQRT_HOUR_S
 from ins_sim.app import aided_result
+from ins_sim.constants import DEG_RAD, HOUR_S, SQRT_HOUR_S
 from ins_sim.files import tables
 from ins_sim.inputs import run as run_input
 from ins_sim.nav.aided import SIGMA_COLUMNS, TRUTH_SIGMA
@@ -164,7 +164,7 @@ def pyins_filter(inputs, modules):
     strapdown, transform = modules
     from pyins import filters, inertial_sensor, measurements
 
-    inp, aiding, log, truth, first_t_s = inputs
+    _, aiding, log, truth, first_t_s = inputs
     increments = _increments(log, truth, first_t_s, strapdown, transform)
     start = truth.loc[np.isclose(truth["t_s"], first_t_s, atol=1e-4)].iloc[0]
     pva = pd.Series(

@@ -4,7 +4,10 @@ the covariance model (analysis.covariance), written into ``montecarlo-NAME/`` wh
 
 Files (docs/formats.md): ``stats.csv`` (statistics.py), ``runs.parquet`` (each realization's
 end errors and once-per-run draws), ``summary.json`` (the settings and the statistics at the
-marks), ``montecarlo.html`` and ``montecarlo.png`` (montecarlo.page).
+marks), ``montecarlo.html`` and ``montecarlo.png`` (montecarlo.page). With GNSS settings
+each realization runs the matched filter (nav.aided) on fixes drawn from its seed, and
+``consistency.csv`` (montecarlo.consistency) holds the averaged NEES and NIS; stats.csv then
+has no covariance-model columns (that model is of the plain navigator).
 """
 
 import time
@@ -17,18 +20,22 @@ from ins_sim.analysis.covariance import covariance_model
 from ins_sim.app.outcome import Outcome, Status, kept_lines, wrote_line
 from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks, imu_log, outputs, runs, tables
+from ins_sim.inputs import aiding as run_aiding
 from ins_sim.inputs import run as run_input
-from ins_sim.montecarlo import engine, statistics
-from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS, Campaign
+from ins_sim.montecarlo import consistency, engine, statistics
+from ins_sim.montecarlo.realization import CONSISTENCY, DRAWN_COLUMNS, ERRORS, Aiding, Campaign
+from ins_sim.nav.aided import FilterSettings, GnssNoise
 from ins_sim.nav.config import Init, Method, NavigatorConfig
 from ins_sim.nav.navigator import alignment_samples
 from ins_sim.report import text
 from ins_sim.sensors.altimeter import Altimeter, altimeter_m
 from ins_sim.sensors.error_model import errors_to_mapping
+from ins_sim.sensors.gnss import MAX_VEL_SIGMA_MPS, GnssSettings
 from ins_sim.version import __version__
 
 KIND = "ins_sim montecarlo"
 OUTPUT_FILES = ("stats.csv", "runs.parquet", "summary.json")
+CONSISTENCY_FILE = "consistency.csv"
 REPORT_FILES = ("montecarlo.html", "montecarlo.png")
 LONG_FLIGHT_S = 3600.0
 """Flights navigated longer than this are kept every LONG_STEP_S, the others every STEP_S."""
@@ -68,6 +75,46 @@ def grid_rows(n_nav, rate_hz, step_s):
     return rows if rows[-1] == n_nav - 1 else np.append(rows, n_nav - 1)
 
 
+def receiver_of(inp, gnss_settings):
+    """The GnssSettings of ``gnss_settings``: itself, or the settings run.json records under
+    gnss.NAME for a name."""
+    if isinstance(gnss_settings, GnssSettings):
+        return gnss_settings
+    if not isinstance(gnss_settings, str) or inp.run_dir is None:
+        raise InputError(
+            Parameter("gnss_settings"),
+            f"expected a GNSS settings name run.json records, found {gnss_settings!r}",
+        )
+    return run_aiding.recorded_receiver(inp, gnss_settings, "gnss_settings")[0]
+
+
+def filter_settings(errors, receiver, gnss_sigma_m=None, gnss_vel_sigma_mps=None):
+    """The matched filter of a receiver: the IMU model ``errors``, the receiver's white sigmas
+    (or the given ones, m and m/s), lever arm and latency."""
+    sigma_m = receiver.sigma_m if gnss_sigma_m is None else run_aiding.sigma_pair(gnss_sigma_m)
+    vel = (
+        receiver.vel_sigma_mps
+        if gnss_vel_sigma_mps is None
+        else run_aiding.positive_sigma(
+            gnss_vel_sigma_mps, "gnss_vel_sigma_mps", "m/s", MAX_VEL_SIGMA_MPS
+        )
+    )
+    for key, value in (("gnss_sigma_m", sigma_m), ("gnss_vel_sigma_mps", (vel,))):
+        if not all(x > 0.0 for x in value):
+            raise InputError(
+                Parameter(key),
+                f"the GNSS settings have a zero white sigma: give the filter's with {named(key)}",
+            )
+    noise = GnssNoise(
+        sigma_h_m=sigma_m[0],
+        sigma_v_m=sigma_m[1],
+        vel_sigma_mps=vel,
+        lever_arm_m=receiver.lever_arm_m,
+        latency_s=receiver.latency_s,
+    )
+    return FilterSettings(errors=errors, gnss=noise)
+
+
 def monte_carlo(
     run_dir,
     n_runs,
@@ -87,6 +134,9 @@ def monte_carlo(
     report=True,
     progress=None,
     force=False,
+    gnss_settings=None,
+    gnss_sigma_m=None,
+    gnss_vel_sigma_mps=None,
 ):
     """Run a Monte Carlo of the sensor errors ``errors`` on a run and write its results.
 
@@ -124,6 +174,13 @@ def monte_carlo(
         Write montecarlo.html and montecarlo.png (the statistics' files are always written).
     progress : callable or None
         progress(done, total) after each realization.
+    gnss_settings : sensors.gnss.GnssSettings, str or None
+        Aid every realization with GNSS: a receiver's settings, or the NAME of those run.json
+        records under gnss.NAME; realization k draws its fixes from (S, k) (montecarlo.
+        realization) and runs the matched filter (nav.aided, the IMU model ``errors``, the
+        receiver's white sigmas, lever arm and latency) from its fine alignment.
+    gnss_sigma_m, gnss_vel_sigma_mps : (H, V) m, float m/s or None
+        The filter's white GNSS sigmas instead of the receiver's (a mismatched filter).
 
     Returns
     -------
@@ -149,8 +206,19 @@ def monte_carlo(
     if inp.truth_path is None:
         raise InputError(run_dir, f"a Monte Carlo scores against {runs.TRUTH_NAME}: none here")
     config = config.with_align_s(inp.align_s)
+    receiver = settings_filter = None
+    if gnss_settings is not None:
+        receiver = receiver_of(inp, gnss_settings)
+        settings_filter = filter_settings(errors, receiver, gnss_sigma_m, gnss_vel_sigma_mps)
+    elif gnss_sigma_m is not None or gnss_vel_sigma_mps is not None:
+        raise InputError(
+            Parameter("gnss_sigma_m" if gnss_sigma_m is not None else "gnss_vel_sigma_mps"),
+            f"the filter's GNSS sigmas need {named('gnss_settings')}",
+        )
     out_dir = Path(out) if out is not None else Path(run_dir) / f"montecarlo-{name}"
     planned = [*OUTPUT_FILES, *(REPORT_FILES if report else ())]
+    if receiver is not None:
+        planned.append(CONSISTENCY_FILE)
     inputs = [inp.imu_path, inp.truth_path, Path(run_dir) / runs.SETTINGS_NAME]
     outputs.check_target(out_dir, "montecarlo", planned, inputs, force, earlier=is_montecarlo_dir)
     log = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
@@ -181,8 +249,24 @@ def monte_carlo(
         grid=grid,
         truth_rows=at_samples.iloc[n_align + grid].reset_index(drop=True),
         where=str(inp.imu_path),
+        aiding=None
+        if receiver is None
+        else Aiding(
+            receiver=receiver,
+            settings=settings_filter,
+            truth=truth,
+            truth_samples=at_samples,
+            increments=inp.increments,
+        ),
     )
     navigation = config.settings()
+    if receiver is not None:
+        navigation = {
+            **navigation,
+            "method": Method.PRECISE.label,
+            "filter": settings_filter.settings(),
+            "gnss_settings": receiver.mapping(),
+        }
     fingerprint = {
         "imu_sha256": runs.file_digest(inp.imu_path),
         "truth_sha256": runs.file_digest(inp.truth_path),
@@ -211,17 +295,20 @@ def monte_carlo(
     batches = engine.Batches(out_dir, fingerprint)
     batches.start(resume)
     try:
-        series = np.empty((n_runs, len(grid), len(ERRORS)))
+        columns = len(ERRORS) + (len(CONSISTENCY) if receiver is not None else 0)
+        series = np.empty((n_runs, len(grid), columns))
         drawn = np.empty((n_runs, len(DRAWN_COLUMNS)))
+        meanwhile = model_of if receiver is None else None
         if client is not None:
             resumed, ideal, model = engine.run_realizations(
-                client, campaign, errors, seed, n_runs, batches, series, drawn, progress, model_of
+                client, campaign, errors, seed, n_runs, batches, series, drawn, progress, meanwhile
             )
         else:
             with engine.client_of(workers, scheduler, dashboard_port) as own:
                 resumed, ideal, model = engine.run_realizations(
-                    own, campaign, errors, seed, n_runs, batches, series, drawn, progress, model_of
+                    own, campaign, errors, seed, n_runs, batches, series, drawn, progress, meanwhile
                 )
+        extra, series = series[:, :, len(ERRORS) :], series[:, :, : len(ERRORS)]
         t_grid = log.t_s[n_align + grid]
         stats = statistics.statistics(series, t_grid, t_grid - log.t_s[n_align], ideal, model)
         summary = {
@@ -236,14 +323,20 @@ def monte_carlo(
             "errors": errors_to_mapping(errors),
             "navigation": navigation,
             "step_s": step_s,
-            "model_sensor_states": list(model.groups),
+            "model_sensor_states": None if model is None else list(model.groups),
             "statistics": statistics.summary_of(stats),
         }
+        if receiver is not None:
+            averaged = consistency.table(extra, log.t_s[n_align])
+            checked = tables.as_written(averaged, consistency.decimals())
+            summary["consistency"] = consistency.summary_of(checked, n_runs)
         files = {
             "stats.csv": tables.format_csv(stats, statistics.decimals()),
             "runs.parquet": statistics.parquet_bytes(statistics.runs_table(series, drawn)),
             "summary.json": tables.json_bytes(summary),
         }
+        if receiver is not None:
+            files[CONSISTENCY_FILE] = tables.format_csv(averaged, consistency.decimals())
         if report:
             from ins_sim.montecarlo import page  # matplotlib loads only for a report
             from ins_sim.report.plots import png_bytes
@@ -282,9 +375,11 @@ def end_lines(summary):
     rows = statistics.end_rows(summary["statistics"])
     header = ["error", "unit", "mean", "std", "model std", "std/model", "|e| 95%", "|e| 99%"]
     t_end = summary["statistics"]["at_nav_time_s"][-1]
-    return [f"at the end of navigation ({t_end:g} s), {summary['runs']} runs:"] + text.text_table(
-        header, [[str(x) for x in row] for row in rows], left_columns=0
-    )
+    table = text.text_table(header, [[str(x) for x in row] for row in rows], left_columns=0)
+    lines = [f"at the end of navigation ({t_end:g} s), {summary['runs']} runs:", *table]
+    if "consistency" in summary:
+        lines += consistency.lines(summary["consistency"])
+    return lines
 
 
 def run(run_dir=None, *, n_runs, errors, progress=None, **settings):

@@ -10,6 +10,8 @@ EXAMPLES = """examples:
   %(prog)s runs/cruise-1h --runs 1000 --preset tactical --gravity jsbsim
   %(prog)s runs/cruise-1h --runs 1000 --preset tactical --scheduler tcp://HOST:8786
   %(prog)s runs/cruise-1h --runs 1000 --preset tactical --resume        # after Ctrl-C
+  %(prog)s runs/turns --runs 200 --preset tactical --gnss-settings      # the filter, gnss defaults
+  %(prog)s runs/turns --runs 200 --preset tactical --gnss-settings gnss # run.json gnss.gnss
 """
 
 
@@ -44,6 +46,27 @@ def configure(p):
         p, "vertical", Vertical, "vertical channel: free, baro2 or baro3 (altimeter from truth.csv)"
     )
     add_altimeter_flags(p, seed=False)
+    p.add_argument(
+        flag("gnss_settings"),
+        nargs="?",
+        const="",
+        metavar="NAME",
+        help="run the matched Kalman filter with GNSS fixes drawn per realization: the settings "
+        "run.json records under gnss.NAME, or without NAME the gnss command's defaults; writes "
+        "consistency.csv (averaged NEES and NIS with their chi^2 95 %% bands)",
+    )
+    p.add_argument(
+        flag("gnss_sigma_m"),
+        metavar="H,V",
+        help="the filter's white GNSS position sigma, horizontal and vertical, m (default: the "
+        "GNSS settings'; another value makes a mismatched filter)",
+    )
+    p.add_argument(
+        flag("gnss_vel_sigma_mps"),
+        type=float,
+        metavar="S",
+        help="the filter's white GNSS velocity sigma, m/s (default: the GNSS settings')",
+    )
     p.add_argument(
         flag("step_s"),
         type=float,
@@ -84,9 +107,16 @@ def configure(p):
 def run(args):
     from ins_sim.app import montecarlo
     from ins_sim.cli.options import altimeter_of, errors_of
+    from ins_sim.exceptions import Parameter
+    from ins_sim.files import checks
     from ins_sim.nav.config import NavigatorConfig
+    from ins_sim.sensors.gnss import GnssSettings
 
     errors = errors_of(args, "montecarlo")
+    gnss = GnssSettings() if args.gnss_settings == "" else args.gnss_settings
+    sigma_m = args.gnss_sigma_m
+    if sigma_m is not None:
+        sigma_m = tuple(checks.numbers_from_text(sigma_m, Parameter("gnss_sigma_m")))
     config = NavigatorConfig(
         gravity=args.gravity, vertical=args.vertical, altimeter=altimeter_of(args)
     )
@@ -113,6 +143,9 @@ def run(args):
             resume=args.resume,
             report=not args.no_report,
             force=args.force,
+            gnss_settings=gnss,
+            gnss_sigma_m=sigma_m,
+            gnss_vel_sigma_mps=args.gnss_vel_sigma_mps,
         )
     finally:
         close()

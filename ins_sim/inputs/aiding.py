@@ -124,6 +124,25 @@ def gnss_records(inp):
     return recorded
 
 
+def recorded_receiver(inp, name, parameter):
+    """(GnssSettings, seed or None) run.json records under gnss.``name``; InputError naming
+    ``parameter`` when it records none of that name, or run.json's key of a bad value."""
+    checks.check_name(name, Parameter(parameter), "GNSS name")
+    recorded = gnss_records(inp)
+    if name not in recorded or not isinstance(recorded[name], dict):
+        raise InputError(
+            Parameter(parameter),
+            f"run.json records no GNSS settings named {name!r}"
+            + (f"; it records {', '.join(recorded)}" if recorded else ""),
+        )
+    receiver = settings_from_mapping(
+        recorded[name].get("settings"),
+        inp.run_dir / runs.SETTINGS_NAME,
+        label=lambda key: f"key gnss.{name}.settings.{key}",
+    )
+    return receiver, recorded[name].get("seed")
+
+
 def _recorded_name(inp, path):
     """The run.json name of a GNSS file given by its path, when it is the run's file."""
     if inp.run_dir is None or path.resolve().parent != inp.run_dir.resolve():
@@ -134,7 +153,7 @@ def _recorded_name(inp, path):
     return None
 
 
-def _positive(value, parameter, unit, high):
+def positive_sigma(value, parameter, unit, high):
     """A sigma given as a parameter: finite, positive, at most ``high``."""
     value = checks.number(value, Parameter(parameter), None, unit, 0.0, high)
     if not value > 0.0:
@@ -142,14 +161,14 @@ def _positive(value, parameter, unit, high):
     return value
 
 
-def _sigma_pair(value):
+def sigma_pair(value):
     """gnss_sigma_m as (horizontal, vertical), m, each positive."""
     where = Parameter("gnss_sigma_m")
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         found = f"{len(value)} values" if isinstance(value, (list, tuple)) else checks.shown(value)
         raise InputError(where, f"expected 2 sigmas (horizontal, vertical) in m, found {found}")
     pair = checks.vector(value, where, "H,V", "m", size=2, axes="horizontal, vertical")
-    return tuple(_positive(x, "gnss_sigma_m", "m", MAX_SIGMA_M) for x in pair)
+    return tuple(positive_sigma(x, "gnss_sigma_m", "m", MAX_SIGMA_M) for x in pair)
 
 
 def _per_row(fixes, column):
@@ -164,11 +183,11 @@ def gnss_settings(inp, gnss, gnss_sigma_m=None, gnss_vel_sigma_mps=None):
     parameter, file or key of the first bad value."""
     path, name = gnss_path_of(inp, gnss)
     fixes = read_gnss(path)
-    sigma_m = None if gnss_sigma_m is None else _sigma_pair(gnss_sigma_m)
+    sigma_m = None if gnss_sigma_m is None else sigma_pair(gnss_sigma_m)
     vel = (
         None
         if gnss_vel_sigma_mps is None
-        else _positive(gnss_vel_sigma_mps, "gnss_vel_sigma_mps", "m/s", MAX_VEL_SIGMA_MPS)
+        else positive_sigma(gnss_vel_sigma_mps, "gnss_vel_sigma_mps", "m/s", MAX_VEL_SIGMA_MPS)
     )
     arm, latency_s, unmodelled, source = (0.0, 0.0, 0.0), 0.0, (), f"{path.name}, no record"
     if name is not None:

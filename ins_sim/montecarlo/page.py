@@ -59,13 +59,19 @@ def _panel(ax, stats, series, name, quantity, kind):
         p95 = stats[f"{name}_p95"].to_numpy() * scale
         ax.plot(t, p95, color="tab:blue", linestyle="--", linewidth=0.8, label="|e| 95 %")
         ax.plot(t, -p95, color="tab:blue", linestyle="--", linewidth=0.8)
-        centre = stats[f"{name}_mean_model"].to_numpy() * scale
-        model = stats[f"{name}_std_model"].to_numpy() * scale
-        for k, style, text in ((1, "-", "model +-1 sigma"), (3, ":", "model +-3 sigma")):
-            ax.plot(
-                t, centre + k * model, color="tab:red", linestyle=style, linewidth=0.9, label=text
-            )
-            ax.plot(t, centre - k * model, color="tab:red", linestyle=style, linewidth=0.9)
+        if f"{name}_std_model" in stats:
+            centre = stats[f"{name}_mean_model"].to_numpy() * scale
+            model = stats[f"{name}_std_model"].to_numpy() * scale
+            for k, style, text in ((1, "-", "model +-1 sigma"), (3, ":", "model +-3 sigma")):
+                ax.plot(
+                    t,
+                    centre + k * model,
+                    color="tab:red",
+                    linestyle=style,
+                    linewidth=0.9,
+                    label=text,
+                )
+                ax.plot(t, centre - k * model, color="tab:red", linestyle=style, linewidth=0.9)
     else:
         for p, style in ((50, "-"), (95, "--"), (99, ":")):
             ax.plot(

@@ -5,8 +5,10 @@ and keep the errors on a coarse grid. The same function runs on every Dask worke
 Random draws of realization k of a campaign of seed S: the sensor errors draw from
 numpy.random.SeedSequence((S, k)) exactly as corrupt_log does from any seed (its eight
 spawned streams); the altimeter's white noise of the baro modes draws standard_normal(n) from
-the ninth child, SeedSequence((S, k), spawn_key=(8,)). Nothing depends on where or when the
-realization runs.
+the ninth child, SeedSequence((S, k), spawn_key=(8,)); with GNSS (Campaign.aiding) the fixes
+draw from the tenth, SeedSequence((S, k), spawn_key=(9,)), as flight.gnss.simulate draws from
+any seed, and the matched filter (nav.aided.navigate_aided) navigates instead of the plain
+navigator. Nothing depends on where or when the realization runs.
 """
 
 from dataclasses import dataclass
@@ -14,12 +16,19 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from ins_sim.analysis.consistency import nees
+from ins_sim.exceptions import InputError
 from ins_sim.files.imu_log import ImuLog
+from ins_sim.flight.gnss import simulate
+from ins_sim.nav.aided import FilterSettings, navigate_aided
+from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.config import NavigatorConfig
+from ins_sim.nav.earth import radii_m
 from ins_sim.nav.navigator import alignment_samples, navigate
 from ins_sim.nav.start import StartPoint
 from ins_sim.scoring.nav_errors import ERROR_COLUMNS, row_errors
 from ins_sim.sensors.error_model import STREAMS, corrupt_log, drawn_terms, seed_sequence
+from ins_sim.sensors.gnss import GnssSettings
 
 ERRORS = ERROR_COLUMNS[2:]
 """The error columns a realization returns, those of errors.csv after t_s and nav_time_s."""
@@ -37,6 +46,28 @@ DRAWN_COLUMNS = tuple(
 )
 ALTIMETER_CHILD = len(STREAMS)
 """spawn_key of the altimeter noise's SeedSequence, the child after the sensors' streams."""
+GNSS_CHILD = ALTIMETER_CHILD + 1
+"""spawn_key of the GNSS errors' SeedSequence, the child after the altimeter's."""
+CONSISTENCY = ("t_cov_s", "nees_position", "nees_velocity", "nees_attitude", "nis_sum")
+CONSISTENCY += ("nis_count", "nis_dof")
+"""The columns an aided realization appends to its errors on the grid: the time of the
+filter's covariance point used at the grid row (the latest at or before it, s), the NEES of
+the position, velocity and attitude errors there, and the sum, number and total degrees of
+freedom of the NIS of the GNSS updates since the previous grid row."""
+
+
+@dataclass(frozen=True)
+class Aiding:
+    """What an aided Monte Carlo adds: the receiver whose errors each realization draws
+    (sensors.gnss.GnssSettings), the filter's models (nav.aided.FilterSettings), the run's
+    truth (truth.csv, for the fixes) and the truth at every log sample (for the NEES), and
+    what the log's samples are (nav.precise.INCREMENTS)."""
+
+    receiver: GnssSettings
+    settings: FilterSettings
+    truth: pd.DataFrame
+    truth_samples: pd.DataFrame
+    increments: str = "integrating"
 
 
 @dataclass(frozen=True)
@@ -59,6 +90,7 @@ class Campaign:
     grid: np.ndarray
     truth_rows: pd.DataFrame
     where: str = "IMU log"
+    aiding: Aiding | None = None
 
     @property
     def t0_s(self):
@@ -95,9 +127,88 @@ def navigate_errors(campaign, log, altimeter_m=None):
     return err[list(ERRORS)].to_numpy(dtype=np.float64)
 
 
+def filter_errors(nav_rows, truth_rows):
+    """(K, 9) errors of matched rows in the filter's error state (docs/filter.md): position
+    East, North, Up (m), velocity East, North, Up (m/s), and the attitude error phi (rad)
+    with L_nav = L (E + [phi x]), L the truth's attitude matrix (eq. 2.2); small angles."""
+    lat = np.radians(truth_rows["lat_deg"].to_numpy(dtype=np.float64))
+    alt = truth_rows["alt_m"].to_numpy(dtype=np.float64)
+    r_east, r_north = radii_m(lat)
+    out = np.empty((len(nav_rows), 9))
+    d_lon = nav_rows["lon_deg"].to_numpy(dtype=np.float64) - truth_rows["lon_deg"].to_numpy()
+    d_lat = nav_rows["lat_deg"].to_numpy(dtype=np.float64) - truth_rows["lat_deg"].to_numpy()
+    out[:, 0] = np.radians(d_lon) * (r_east + alt) * np.cos(lat)
+    out[:, 1] = np.radians(d_lat) * (r_north + alt)
+    out[:, 2] = nav_rows["alt_m"].to_numpy(dtype=np.float64) - alt
+    v = ["v_east_mps", "v_north_mps", "v_up_mps"]
+    out[:, 3:6] = nav_rows[v].to_numpy(dtype=np.float64) - truth_rows[v].to_numpy()
+    skew = np.swapaxes(frame_matrices(truth_rows), 1, 2) @ frame_matrices(nav_rows)
+    out[:, 6] = 0.5 * (skew[:, 2, 1] - skew[:, 1, 2])
+    out[:, 7] = 0.5 * (skew[:, 0, 2] - skew[:, 2, 0])
+    out[:, 8] = 0.5 * (skew[:, 1, 0] - skew[:, 0, 1])
+    return out
+
+
+def _consistency(campaign, result):
+    """(len(grid), len(CONSISTENCY)) of an AidedNavigation (CONSISTENCY's columns)."""
+    frame = result.navigation.frame
+    t_nav = frame["t_s"].to_numpy()
+    t_grid = t_nav[campaign.grid]
+    t_cov = result.sigma["t_s"].to_numpy()
+    j = np.searchsorted(t_cov, t_grid + 1e-9, side="right") - 1
+    if (j < 0).any():
+        raise InputError(campaign.where, "the filter has no covariance at the end of alignment")
+    rows = np.searchsorted(t_nav, t_cov[j] - 1e-9)
+    samples = np.searchsorted(campaign.aiding.truth_samples["t_s"].to_numpy(), t_cov[j] - 1e-9)
+    e = filter_errors(
+        frame.iloc[rows].reset_index(drop=True),
+        campaign.aiding.truth_samples.iloc[samples].reset_index(drop=True),
+    )
+    P = result.covariance[j]
+    out = np.zeros((len(t_grid), len(CONSISTENCY)))
+    out[:, 0] = t_cov[j]
+    for b in range(3):
+        block = slice(3 * b, 3 * b + 3)
+        out[:, 1 + b] = nees(e[:, block], P[:, block, block])
+    updates = result.updates[result.updates["kind"] == "gnss"]
+    where = np.searchsorted(t_grid, updates["t_s"].to_numpy(), side="left")
+    keep = (where > 0) & (where < len(t_grid))
+    np.add.at(out[:, 4], where[keep], updates["nis"].to_numpy()[keep])
+    np.add.at(out[:, 5], where[keep], 1.0)
+    np.add.at(out[:, 6], where[keep], updates["dof"].to_numpy(dtype=np.float64)[keep])
+    return out
+
+
+def aided_errors(campaign, log, seed, altimeter_m=None):
+    """(len(grid), len(ERRORS) + len(CONSISTENCY)): the errors on the grid of ``log``
+    navigated by the filter with the fixes of realization ``seed``, and the consistency
+    columns."""
+    aiding = campaign.aiding
+    sequence = seed_sequence(seed, campaign.where)
+    child = np.random.SeedSequence(sequence.entropy, spawn_key=(GNSS_CHILD,))
+    fixes = simulate(aiding.truth, campaign.log, aiding.receiver, child, where=campaign.where)
+    result = navigate_aided(
+        log,
+        campaign.start,
+        campaign.config,
+        fixes,
+        aiding.settings,
+        rate_hz=campaign.rate_hz,
+        where=campaign.where,
+        altimeter_m=altimeter_m,
+        increments=aiding.increments,
+    )
+    rows = result.navigation.frame.iloc[campaign.grid].reset_index(drop=True)
+    err = row_errors(campaign.truth_rows, rows, campaign.t0_s)[list(ERRORS)]
+    return np.hstack([err.to_numpy(dtype=np.float64), _consistency(campaign, result)])
+
+
 def reference_errors(campaign):
     """The errors on the grid of the navigation of the ideal log (the altimeter without
-    noise): the navigator's own error, computed on the cluster like every realization."""
+    noise): the navigator's own error, computed on the cluster like every realization; None
+    for an aided campaign (its statistics have no covariance model to add it to)."""
+    if campaign.aiding is not None:
+        return None
     return navigate_errors(campaign, campaign.log, campaign.altimeter_m)
 
 
@@ -116,11 +227,16 @@ def realize(campaign, errors, seed):
     Returns
     -------
     series : (len(grid), len(ERRORS)) array
-        The errors of ERRORS at the grid rows (m, m/s, arcmin).
+        The errors of ERRORS at the grid rows (m, m/s, arcmin); with aiding, the columns of
+        CONSISTENCY follow.
     drawn : (len(DRAWN_COLUMNS),) array
         The once-per-run draws (deg/h, m/s^2).
     """
     corrupted = corrupt_log(campaign.log, errors, seed, where=campaign.where)
-    series = navigate_errors(campaign, corrupted, altimeter_heights(campaign, seed))
+    heights = altimeter_heights(campaign, seed)
+    if campaign.aiding is not None:
+        series = aided_errors(campaign, corrupted, seed, heights)
+    else:
+        series = navigate_errors(campaign, corrupted, heights)
     terms = drawn_terms(errors, seed)
     return series, np.concatenate([terms[key] for key in DRAWN])

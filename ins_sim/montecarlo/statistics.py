@@ -42,8 +42,9 @@ def statistics(series, t_s, nav_time_s, ideal, model):
         The grid's sample times and navigation times, s.
     ideal : (G, len(ERRORS)) array
         The errors of the ideal log's navigation.
-    model : covariance.Model
-        The model's mean and standard deviation of OUTPUTS on the grid.
+    model : covariance.Model or None
+        The model's mean and standard deviation of OUTPUTS on the grid (None: no model
+        columns, as for the aided Monte Carlo; ``ideal`` is then unused).
     """
     magnitude = np.abs(series)
     quantiles = np.percentile(magnitude, PERCENTILES, axis=0)
@@ -53,7 +54,7 @@ def statistics(series, t_s, nav_time_s, ideal, model):
         table[f"{name}_std"] = series[:, :, e].std(axis=0, ddof=1)
         for q, p in enumerate(PERCENTILES):
             table[f"{name}_p{p}"] = quantiles[q, :, e]
-        if name in OUTPUTS:
+        if name in OUTPUTS and model is not None:
             o = OUTPUTS.index(name)
             table[f"{name}_mean_model"] = ideal[:, e] + model.mean[:, o]
             table[f"{name}_std_model"] = model.std[:, o]
@@ -68,9 +69,10 @@ def summary_of(stats):
     rows.append((float(nav_time_s[-1]), len(nav_time_s) - 1))
     errors = {}
     for name in ERRORS:
-        kinds = KINDS + (MODEL_KINDS if name in OUTPUTS else ())
+        modelled = f"{name}_std_model" in stats
+        kinds = KINDS + (MODEL_KINDS if modelled else ())
         entry = {kind: [float(stats[f"{name}_{kind}"].iloc[i]) for _, i in rows] for kind in kinds}
-        if name in OUTPUTS:
+        if modelled:
             entry["std_ratio"] = [
                 round(s / m, RATIO_DECIMALS) if m > 0.0 else None
                 for s, m in zip(entry["std"], entry["std_model"])

@@ -25,7 +25,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ins_sim.exceptions import InputError, Parameter
-from ins_sim.files import checks, imu_log, runs
+from ins_sim.files import imu_log, runs
 from ins_sim.flight.gnss import simulate
 from ins_sim.inputs import aiding
 from ins_sim.inputs import run as run_input
@@ -33,7 +33,7 @@ from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
 from ins_sim.nav.config import Method, NavigatorConfig
 from ins_sim.parameters import flag
 from ins_sim.scoring import nav_errors
-from ins_sim.sensors.gnss import GnssSettings, settings_from_mapping
+from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.studies.common import StudyResult, markdown_table
 
 OUTAGE_S = 60.0
@@ -162,19 +162,8 @@ def _receiver(inp, gnss):
     seed = inp.settings.get("seed") or 0
     if gnss is None:
         return GnssSettings(), seed
-    checks.check_name(gnss, Parameter("gnss"), "GNSS name")
-    recorded = aiding.gnss_records(inp)
-    if gnss not in recorded or not isinstance(recorded[gnss], dict):
-        raise InputError(
-            Parameter("gnss"),
-            f"run.json records no GNSS settings named {gnss!r}"
-            + (f"; it records {', '.join(recorded)}" if recorded else ""),
-        )
-    where = inp.run_dir / runs.SETTINGS_NAME
-    receiver = settings_from_mapping(
-        recorded[gnss].get("settings"), where, label=lambda key: f"key gnss.{gnss}.settings.{key}"
-    )
-    return receiver, recorded[gnss].get("seed", seed)
+    receiver, recorded_seed = aiding.recorded_receiver(inp, gnss, "gnss")
+    return receiver, seed if recorded_seed is None else recorded_seed
 
 
 def run(run_dir=None, imu=None, gnss=None):

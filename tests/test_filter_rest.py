@@ -41,7 +41,12 @@ from ins_sim.nav.attitude import attitude_angles
 from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import radii_m
 from ins_sim.nav.start import StartPoint
-from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping, errors_to_mapping
+from ins_sim.sensors.error_model import (
+    corrupt_log,
+    drawn_terms,
+    errors_from_mapping,
+    errors_to_mapping,
+)
 from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.sensors.presets import PRESETS
 
@@ -115,6 +120,40 @@ def _monte_carlo(told):
 @pytest.fixture(scope="module")
 def matched():
     return _monte_carlo(ERRORS)
+
+
+def test_the_bias_estimates_in_the_alignment_are_the_filters():
+    """filter-NAME.csv's bias rows in the alignment, before the estimate is fed back: the
+    accelerometer's, against the turn-on biases each log was drawn with (no Gauss-Markov part
+    here, so the draw is the truth), within 4 sigma on every axis at the alignment's last
+    point. The vertical one is seen through gravity, down to g sigma_tilt sin(theta) =
+    8e-5 m/s^2 (the z axis pitched 0.45 deg mixes it with the tilt: 1 % of its prior). The rows
+    once showed the bias in effect without the pending estimate: 230 sigma off."""
+    log, _ = _rest()
+    errors = errors_from_mapping(
+        {
+            key: value
+            for key, value in errors_to_mapping(ERRORS).items()
+            if "instability" not in key and "bias_time" not in key
+        },
+        "test",
+    )
+    for seed in range(3100, 3106):
+        result = navigate_aided(
+            corrupt_log(log, errors, seed),
+            StartPoint(LAT_DEG, LON_DEG, ALT_M),
+            CONFIG,
+            NO_FIXES,
+            FilterSettings(errors, NOISE),
+        )
+        biases = result.biases[result.biases["t_s"] < ALIGN_S - 1e-6].iloc[-1]
+        truth = drawn_terms(errors, seed)["accel_turn_on_bias_mps2"]
+        for k in range(3):
+            z = (biases[f"accel_bias_z{k + 1}_mps2"] - truth[k]) / biases[
+                f"sigma_accel_bias_z{k + 1}_mps2"
+            ]
+            assert abs(z) < 4.0, (seed, k, z)
+        assert biases["sigma_accel_bias_z3_mps2"] < 0.02 * errors.accel_turn_on_bias_mps2[2]
 
 
 def test_the_tilt_sigma_stays_the_accelerometer_bias_over_g():

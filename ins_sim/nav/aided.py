@@ -607,7 +607,9 @@ def navigate_aided(
     navigation = Navigation(alignment=alignment, frame=frame_of(out), config=config)
     P_grid = grid_P[:m]
     sigma = _sigma_frame(t_grid, P_grid[:, :9, :9], grid_L[:m])
-    biases = _bias_frame(t_grid, grid_bias[:m], P_grid, i_gg, i_ga, i_alt)
+    # in the alignment the estimate is not yet fed back: the bias is the one in effect less
+    # the pending error estimate (_feedback's bias -= x)
+    biases = _bias_frame(t_grid, grid_bias[:m] - grid_xr[:m, 9:], P_grid, i_gg, i_ga, i_alt)
     updates = pd.DataFrame(
         {
             "t_s": upd_t[:u],

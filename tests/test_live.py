@@ -17,9 +17,11 @@ import functools
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -232,24 +234,68 @@ def test_flying_from_a_fake_flightgear_cockpit(tmp_path):
     _check_hand_flown(tmp_path / "hand", "fgfs")
 
 
+def _restarted_flightgear(port, packet, first_s, silent_s, done):
+    """A FlightGear that sends ``packet`` for first_s, falls silent (its sockets closed) for
+    silent_s, then comes back as a new process would (new sockets) until ``done`` is set."""
+    with FakeFlightGear(port, controls=packet, controls_for_s=first_s):
+        time.sleep(first_s)
+    time.sleep(silent_s)
+    with FakeFlightGear(port, controls=packet):
+        done.wait(60)
+
+
+@pytest.mark.slow
 @GROUP
-def test_flightgear_quitting_ends_the_run_and_keeps_it(tmp_path):
+def test_flightgear_falling_silent_pauses_the_flight_and_a_restart_resumes_it(tmp_path):
+    """FlightGear quits 3 s (wall) into the flight and a new one answers 2 s later: the flight
+    paused meanwhile (its clock held), so the run is byte for byte the one flown without the
+    pause, and the person was told how to restart FlightGear."""
     port = free_port_pair()
+    packet = ctrls_packet(aileron=0.05, elevator=-0.15, rudder=0.05, throttle=1.0, brakes=0.0)
+    done = threading.Event()
+    fake = threading.Thread(target=_restarted_flightgear, args=(port, packet, 3.0, 2.0, done))
+    fake.start()
+    lines = []
+    try:
+        flight = fly_live(
+            load_scenario(BIKF),
+            fgfs=str(port),
+            speed=SPEED,
+            pilot="fgfs",
+            duration_s=HAND_S,
+            say=lines.append,
+            controls_lost_s=0.5,
+        )
+    finally:
+        done.set()
+        fake.join(10)
+    text = "\n".join(lines)
+    assert "the flight is paused at t = " in text and "--native-ctrls=socket,out,50," in text
+    assert "FlightGear answered after " in text and "the flight goes on from t = " in text
+    write_flight(flight, tmp_path / "hand")
+    _check_hand_flown(tmp_path / "hand", "fgfs")
+
+
+@GROUP
+def test_a_sigterm_while_paused_ends_the_run_and_keeps_it(tmp_path):
+    port = free_port_pair()
+
+    def say(line):
+        if "the flight is paused" in line:
+            os.kill(os.getpid(), signal.SIGTERM)
+
     with FakeFlightGear(port, controls=ctrls_packet(throttle=1.0), controls_for_s=0.5):
         flight = fly_live(
             load_scenario(BIKF),
             fgfs=str(port),
             speed=SPEED,
             pilot="fgfs",
-            say=lambda line: None,
+            say=say,
             controls_lost_s=0.5,
         )
     write_flight(flight, tmp_path / "quit")
     settings = tables.read_json(tmp_path / "quit" / "run.json")
-    assert (
-        settings["end"]["reason"] == "quit"
-        and "FlightGear sent no controls" in (settings["end"]["problem"])
-    )
+    assert settings["end"]["reason"] == "quit" and settings["end"]["problem"] == "SIGTERM"
     assert settings["end"]["t_s"] < 210.0 and flight.truth["phase"].eq("alignment").all()
     ours = (tmp_path / "quit" / "imu.txt").read_bytes().splitlines()
     theirs = (flown("bikf-circuit")[1] / "imu.txt").read_bytes().splitlines()

@@ -9,8 +9,12 @@ the strongest of the left pedal, the right pedal and the parking brake, on every
 
 Before the flight starts the cockpit waits for FlightGear's first controls packet, while the
 aircraft's settled state goes to FlightGear every WAIT_PACKET_S, so that it shows the aircraft
-on its runway from its first frame. During the flight, FlightGear silent for
-``lost_s`` of wall time means it has quit: the run ends there.
+on its runway from its first frame. During the flight, FlightGear silent for ``lost_s`` of
+wall time has quit or fallen (fgfs without a graphics card can crash, docs/flightgear.md): the
+flight pauses there, its clock held (no sample is flown, so the run's bytes are those of a
+flight without the pause), the held state still sent so that a restarted FlightGear shows the
+aircraft where it is, until FlightGear's controls come again; Ctrl-C or SIGTERM while paused
+ends the run, kept.
 """
 
 import time
@@ -18,8 +22,8 @@ import time
 from ins_sim.flight.hand import Controls
 
 CONTROLS_LOST_S = 10.0
-"""FlightGear silent this long has quit (it sends at its frame rate, which drops to one frame
-a second or less while it loads scenery in software rendering)."""
+"""FlightGear silent this long has quit or fallen (it sends at its frame rate, which drops to
+one frame a second or less while it loads scenery in software rendering)."""
 WAIT_PACKET_S = 0.02
 """Interval of the packets of the settled aircraft while waiting for FlightGear."""
 WAIT_MESSAGE_EVERY_S = 15.0
@@ -40,21 +44,27 @@ def controls_of(net):
 
 class FlightGearCockpit:
     """The person's controls from FlightGear (a link.ControlsReceiver); ``lost_s`` of silence
-    ends the run."""
+    pauses the flight until FlightGear answers again (``restart``: the fgfs command line to
+    show then)."""
 
     name = "fgfs"
 
-    def __init__(self, receiver, lost_s=CONTROLS_LOST_S, clock=time.monotonic):
+    def __init__(self, receiver, lost_s=CONTROLS_LOST_S, clock=time.monotonic, restart=None):
         self.receiver = receiver
         self.lost_s = lost_s
         self.clock = clock
+        self.restart = restart
         self._last_packet_s = None
         self._controls = Controls()
+        self._send_state = self._stopped = self._say = self._resumed = None
 
-    def begin(self, fdm, send_state, stopped, say):
+    def begin(self, fdm, send_state, stopped, say, resumed):
         """Wait for FlightGear's first controls, calling send_state() every WAIT_PACKET_S;
         KeyboardInterrupt if ``stopped()`` (Ctrl-C, SIGTERM) first: the command exits 130 with
-        nothing written. ``fdm`` is not needed here."""
+        nothing written. The callables serve the pauses too; ``resumed()`` after one (the
+        pacing starts again). ``fdm`` is not needed here."""
+        self._send_state, self._stopped, self._say = send_state, stopped, say
+        self._resumed = resumed
         address = self.receiver.address
         say(
             f"waiting for FlightGear's controls on {address.local}:{address.controls_port} "
@@ -78,11 +88,40 @@ class FlightGearCockpit:
         return self._controls
 
     def tick(self, state, t_s):
-        """Read FlightGear's packets; the reason to end the run if it has gone quiet."""
+        """Read FlightGear's packets, pausing while it is silent; the reason to end the run
+        (Ctrl-C or SIGTERM during a pause) or None."""
         now = self.clock()
         if self.receiver.poll():
             self._last_packet_s = now
             self._controls = controls_of(self.receiver.latest)
         elif now - self._last_packet_s > self.lost_s:
-            return f"FlightGear sent no controls for {self.lost_s:g} s (it has quit)"
+            return self._pause(t_s)
+        return None
+
+    def _pause(self, t_s):
+        """Hold the flight at t_s until FlightGear's controls come again."""
+        say = self._say
+        say(
+            f"FlightGear sent no controls for {self.lost_s:g} s: the flight is paused at "
+            f"t = {t_s:.1f} s, the run kept; restart FlightGear"
+            + (f" with\n  {self.restart}" if self.restart else "")
+            + "\nand the flight goes on; Ctrl-C ends it here, kept"
+        )
+        since_s = told_s = self.clock()
+        while not self.receiver.poll():
+            stop = self._stopped()
+            if stop:
+                return stop
+            self._send_state()
+            time.sleep(WAIT_PACKET_S)
+            if self.clock() - told_s >= WAIT_MESSAGE_EVERY_S:
+                say(f"paused at t = {t_s:.1f} s: still waiting for FlightGear's controls")
+                told_s = self.clock()
+        self._last_packet_s = self.clock()
+        self._controls = controls_of(self.receiver.latest)
+        self._resumed()
+        say(
+            f"FlightGear answered after {self._last_packet_s - since_s:.0f} s: the flight goes "
+            f"on from t = {t_s:.1f} s"
+        )
         return None

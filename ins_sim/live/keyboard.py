@@ -90,8 +90,8 @@ class KeyboardPanel:
         """A control's setting, a fraction of its full travel."""
         return self.steps[name] / LIMITS[name]
 
-    def begin(self, fdm, send_state, stopped, say):
-        """Nothing to wait for: the panel is there."""
+    def begin(self, fdm, send_state, stopped, say, resumed):
+        """Nothing to wait for: the panel is there (the cockpit's callables unused)."""
         self.fdm = fdm
 
     def say(self, text):

@@ -51,6 +51,10 @@ class Pacer:
         self.t0_s = None
         self.wall0_s = None
 
+    def restart(self):
+        """Take the next sample as the origin again (after a pause: no catching up)."""
+        self.t0_s = self.wall0_s = None
+
     def wait(self, t_s):
         """Sleep until sample time t_s is due; the first call sets the origin. Returns how
         late t_s is, s of wall time (0 or more)."""

@@ -8,8 +8,8 @@ the sample is due (pacing.Pacer), sends every ``samples_per_packet``-th state to
 (packets.state_packet), lets the person's panel or cockpit read its controls, and tells the
 person when the alignment is over. It reads the flight model and never commands it, so a
 scripted flight writes the same bytes with or without FlightGear. A hand-flown run ends on
-the person's word (``q``, Ctrl-C, FlightGear quitting), at ``duration_s``, or at a crash;
-run.json records ``pilot`` and ``end``.
+the person's word (``q``, Ctrl-C, SIGTERM), at ``duration_s``, or at a crash (FlightGear falling
+silent pauses it, live.cockpit); run.json records ``pilot`` and ``end``.
 """
 
 import signal
@@ -61,7 +61,13 @@ class LiveFlight:
         self.fdm, self.dt_s = fdm, dt_s
         if self.person is None:
             return None
-        self.person.begin(fdm, lambda: self._send(fdm.read()), lambda: self.interrupted, self.say)
+        self.person.begin(
+            fdm,
+            lambda: self._send(fdm.read()),
+            lambda: self.interrupted,
+            self.say,
+            self.pacer.restart,
+        )
         return HandPilot(self.scenario.aircraft, fdm, self.person.controls, self.person.name)
 
     def sample(self, state, t_s):
@@ -144,7 +150,8 @@ def fly_live(
     say : callable
         Prints a line for the person (the fgfs command line, the alignment's countdown).
     controls_lost_s : float
-        FlightGear silent this long (wall time) has quit: a pilot=fgfs run ends.
+        FlightGear silent this long (wall time) has quit or fallen: a pilot=fgfs flight
+        pauses until it answers again.
 
     Returns
     -------
@@ -173,7 +180,11 @@ def fly_live(
                     scenario, duration_s, LiveFlight(scenario, speed, sender, panel, say)
                 ),
             )
-        person = None if receiver is None else cockpit.FlightGearCockpit(receiver, controls_lost_s)
+        person = None
+        if receiver is not None:
+            person = cockpit.FlightGearCockpit(
+                receiver, controls_lost_s, restart=link.shown_command(command)
+            )
         return _fly(scenario, duration_s, LiveFlight(scenario, speed, sender, person, say))
     finally:
         if sender is not None:

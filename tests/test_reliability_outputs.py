@@ -160,3 +160,30 @@ def test_allan_again_keeps_a_note_and_refuses_a_foreign_output(tmp_path, make_ru
     assert status == 2
     one_line(err, "would replace: allan.png", "--force")
     assert (other / "allan.png").read_text() == "my picture"
+
+
+@pytest.mark.parametrize(
+    ("command", "file_name"),
+    [
+        (("navigate", "--name", "mine", "--no-report"), "nav-mine.csv"),
+        (("navigate", "--name", "mine", "--no-report"), "report-mine.html"),
+        (("gnss", "--name", "mine"), "gnss-mine.csv"),
+        (("corrupt", "--preset", "consumer", "--name", "mine"), "imu-mine.txt"),
+    ],
+)
+def test_the_writers_beside_a_runs_log_replace_only_their_own(rest, run_cli, command, file_name):
+    """navigate, gnss and corrupt write into the run directory: a file at one of their paths
+    that the run's records (a result's manifest, run.json's gnss.NAME or sensor_errors.NAME)
+    do not list is a person's (a report-mine.html a --no-report run would remove as stale):
+    refused in one line, kept, until --force; then the files are the command's own and a
+    second run replaces them without it."""
+    name, *flags = command
+    (rest / file_name).write_text("a file of my own")
+    before = files_of(rest)
+    status, _, err = run_cli(name, rest, *flags)
+    assert status == 2
+    one_line(err, f"{rest}: holds {file_name}, not written by this command", "--name", "--force")
+    assert files_of(rest) == before and (rest / file_name).read_text() == "a file of my own"
+    assert run_cli(name, rest, *flags, "--force")[0] == 0
+    assert not (rest / file_name).exists() or (rest / file_name).read_text() != "a file of my own"
+    assert run_cli(name, rest, *flags)[0] == 0

@@ -86,6 +86,7 @@ def navigate(
     gnss_vel_sigma_mps=None,
     imu_model=None,
     smooth=False,
+    force=False,
     **settings,
 ):
     """Align and navigate a run's IMU log, and score it when the run has truth; with GNSS
@@ -122,6 +123,9 @@ def navigate(
         keys; default: the settings run.json records for the log (imu-NAME.txt).
     smooth : bool
         Also run the RTS smoother: nav-NAME-smoothed.csv and filter-NAME-smoothed.csv.
+    force : bool
+        With ``write``, replace files at the result's paths that its manifest does not list
+        (another's, files.runs.refuse_foreign); without it they are refused before navigating.
     **settings
         Fields of NavigatorConfig (method="precise", gravity="jsbsim", ...) over ``config``.
 
@@ -140,7 +144,9 @@ def navigate(
         align_s=config.align_s,
         out=out,
     )
-    runs.result_paths(inp.out_dir, name)
+    paths = runs.result_paths(inp.out_dir, name)
+    if write:
+        runs.refuse_foreign(paths.values(), runs.result_owned(inp.out_dir, name), force)
     aiding = (
         None
         if gnss is None
@@ -305,6 +311,7 @@ def run(
     out=None,
     name=None,
     report=True,
+    force=False,
     **aiding,
 ):
     """The ``navigate`` command: navigate (with the parameters of ``navigate``, ``aiding``
@@ -321,6 +328,7 @@ def run(
         name=name,
         write=True,
         report=report,
+        force=force,
         **aiding,
     )
     pages = [f"open {p}" for p in result.written if Path(p).suffix == ".html"]

@@ -9,7 +9,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_error_flags, add_run, seed_value
+    from ins_sim.cli.options import add_error_flags, add_force, add_run, seed_value
 
     add_run(p)
     p.add_argument(
@@ -21,6 +21,7 @@ def configure(p):
         "(default: the preset, else custom)",
     )
     add_error_flags(p)
+    add_force(p, "imu-NAME.txt")
 
 
 def run(args):
@@ -33,4 +34,5 @@ def run(args):
         seed=args.seed,
         name=args.name,
         preset=args.preset,
+        force=args.force,
     )

@@ -12,7 +12,7 @@ OUTAGE = "START_S:DURATION_S"
 
 
 def configure(p):
-    from ins_sim.cli.options import add_run, seed_value
+    from ins_sim.cli.options import add_force, add_run, seed_value
     from ins_sim.sensors.gnss import GnssSettings
 
     d = GnssSettings()
@@ -67,6 +67,7 @@ def configure(p):
         metavar="X,Y,Z",
         help="the antenna from the IMU in instrument axes (right wing, nose, up), m (default 0)",
     )
+    add_force(p, "gnss-NAME.csv")
 
 
 def settings_of(args):
@@ -100,4 +101,6 @@ def settings_of(args):
 def run(args):
     from ins_sim.app import gnss
 
-    return gnss.run(args.path, name=args.name, settings=settings_of(args), seed=args.seed)
+    return gnss.run(
+        args.path, name=args.name, settings=settings_of(args), seed=args.seed, force=args.force
+    )

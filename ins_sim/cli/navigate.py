@@ -14,7 +14,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_altimeter_flags, add_choice
+    from ins_sim.cli.options import add_altimeter_flags, add_choice, add_force
     from ins_sim.nav.config import Gravity, Init, Method, Vertical
 
     p.add_argument(
@@ -108,6 +108,7 @@ def configure(p):
         action="store_true",
         help="with truth, skip report.html and report.png",
     )
+    add_force(p, "the result's files")
 
 
 def config_of(args):
@@ -158,5 +159,6 @@ def run(args):
         out=args.out,
         name=args.name,
         report=not args.no_report,
+        force=args.force,
         **aiding_of(args),
     )

@@ -81,6 +81,57 @@ def result_paths(out_dir, name=None):
     return paths
 
 
+SHOWN_FOREIGN = 5
+"""Files named in a refusal to replace before "and N more"."""
+
+
+def recorded_file(settings, key, name, field):
+    """The file name run.json's ``key``.NAME entry records under ``field`` (gnss.NAME's file,
+    sensor_errors.NAME's imu), or None."""
+    entries = settings.get(key)
+    entry = entries.get(name) if isinstance(entries, dict) else None
+    value = entry.get(field) if isinstance(entry, dict) else None
+    return value if isinstance(value, str) else None
+
+
+def result_owned(out_dir, name=None):
+    """Names of the files a navigate wrote for result ``name`` in out_dir: those its manifest
+    lists, and the manifest; none without a readable manifest."""
+    manifest = result_paths(out_dir, name)["manifest"]
+    if manifest.is_symlink() or not manifest.is_file():
+        return set()
+    try:
+        document = tables.read_json(manifest)
+    except InputError:
+        return set()
+    listed = document.get("files") if isinstance(document, dict) else None
+    if not isinstance(listed, dict):
+        return set()
+    return {n for n in listed if isinstance(n, str)} | {manifest.name}
+
+
+def refuse_foreign(paths, own, force):
+    """The output rule of files.outputs beside a run's log: a command replaces only what it
+    wrote itself. InputError naming the ``paths`` (to be written, or removed as stale) that are
+    there but not among ``own`` (the names its records list: run.json's entry, a result's
+    manifest), unless ``force``."""
+    if force:
+        return
+    foreign = [Path(p) for p in paths if Path(p).name not in own]
+    foreign = sorted(p for p in foreign if p.exists() or p.is_symlink())
+    if not foreign:
+        return
+    shown = ", ".join(p.name for p in foreign[:SHOWN_FOREIGN])
+    if len(foreign) > SHOWN_FOREIGN:
+        shown += f" and {len(foreign) - SHOWN_FOREIGN} more"
+    them = "it" if len(foreign) == 1 else "them"
+    raise InputError(
+        foreign[0].parent,
+        f"holds {shown}, not written by this command, which would replace {them}: move {them} "
+        f"away, give another {named('name')}, or replace {them} with {named('force')}",
+    )
+
+
 def digest(data):
     """The first DIGEST_CHARS hex digits of the SHA-256 of ``data`` (bytes)."""
     return hashlib.sha256(data).hexdigest()[:DIGEST_CHARS]

@@ -23,11 +23,12 @@ def named_logs(log, named_errors, seed):
     return out
 
 
-def corrupt_run(run_dir, errors, seed, name, preset=None):
+def corrupt_run(run_dir, errors, seed, name, preset=None, force=False):
     """Write ``imu-NAME.txt`` beside a run's ``imu.txt``: its log with SensorErrors ``errors``
     (error_model.corrupt_log with ``seed``), and record them in run.json under
     sensor_errors.NAME. Returns the path of the new log. Both files are written atomically,
-    the log first; nothing is written when the run, its log or its run.json is unreadable."""
+    the log first; nothing is written when the run, its log or its run.json is unreadable. An
+    imu-NAME.txt run.json does not record as made here is replaced only with ``force``."""
     run_dir = Path(run_dir)
     checks.check_name(name, Parameter("name"), "sensor-error name")
     if not (run_dir / runs.IMU_NAME).is_file():
@@ -42,8 +43,11 @@ def corrupt_run(run_dir, errors, seed, name, preset=None):
             "key sensor_errors should be a mapping of named settings, found "
             f"{checks.shown(recorded)}",
         )
-    log = imu_log.read_log(run_dir / runs.IMU_NAME, rate_hz=rate_hz)
     out_path = run_dir / runs.corrupted_name(name)
+    runs.refuse_foreign(
+        [out_path], {runs.recorded_file(settings, "sensor_errors", name, "imu")}, force
+    )
+    log = imu_log.read_log(run_dir / runs.IMU_NAME, rate_hz=rate_hz)
     corrupted = corrupt_log(log, errors, seed, where=run_dir / runs.IMU_NAME)
     beyond = imu_log.beyond_range(corrupted.omega_dps, corrupted.f_mps2)
     if beyond is not None:

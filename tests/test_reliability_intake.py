@@ -5,6 +5,7 @@ floats, settings nested or numbered past any real file, and run.json with keys o
 type or control characters. Readers are fuzzed with hypothesis (roster, criteria, JSON)."""
 
 import csv
+import json
 import os
 import signal
 from pathlib import Path
@@ -182,6 +183,70 @@ def test_run_json_keys_are_typed_and_hold_no_control_characters(rest, run_cli):
         assert status == 2
         one_line(err, "run.json", words)
         assert "\x1b" not in err
+
+
+@pytest.mark.parametrize(
+    ("entry", "words"),
+    [
+        ("[1, 2]", "key gnss.gnss should be a mapping of keys, found [1, 2]"),
+        ('{"file": "gnss.csv", "seed": "x"}', "key gnss.gnss.seed should be a whole number"),
+        ('{"file": 3}', "key gnss.gnss.file should be a text, found 3"),
+        (
+            '{"file": "gnss.csv", "seed": 0, "settings": {"latency_s": [1]}}',
+            "key gnss.gnss.settings.latency_s should be a number, found [1]",
+        ),
+        (
+            '{"file": "gnss.csv", "seed": 0, "settings": {"outages": [[1, "a"]]}}',
+            "key gnss.gnss.settings.outages[0][1] should be a number",
+        ),
+        (
+            '{"file": "gnss.csv", "seed": 0}',
+            "key gnss.gnss.settings should be a mapping of the receiver's settings, found None",
+        ),
+    ],
+)
+@pytest.mark.parametrize(
+    "command",
+    [("navigate", "--gnss", "gnss"), ("montecarlo", "--runs", "2", "--gnss-settings", "gnss")],
+)
+def test_run_json_gnss_records_are_typed(rest, run_cli, entry, words, command):
+    """Every reader of gnss.NAME (navigate --gnss NAME, montecarlo --gnss-settings NAME) gets
+    run.json's types checked: one line naming the key."""
+    assert run_cli("gnss", rest)[0] == 0
+    settings = json.loads((rest / "run.json").read_text())
+    settings["gnss"]["gnss"] = json.loads(entry)
+    (rest / "run.json").write_text(json.dumps(settings))
+    name, *flags = command
+    status, _, err = run_cli(name, rest, *flags)
+    assert status == 2
+    one_line(err, "run.json", words)
+
+
+@pytest.mark.parametrize(
+    ("errors", "words"),
+    [
+        (None, "key sensor_errors.t.errors should be a mapping of sensor-error settings"),
+        ([1], "key sensor_errors.t.errors should be a mapping of keys, found [1]"),
+        ({"gyro_arw_dprh": "lots"}, "key sensor_errors.t.errors.gyro_arw_dprh: expected 3"),
+    ],
+)
+@pytest.mark.parametrize(
+    "command", [("navigate", "--imu", "imu-t.txt", "--gnss", "gnss"), ("allan", "--imu", "t")]
+)
+def test_run_json_sensor_error_records_are_typed(rest, run_cli, errors, words, command):
+    """The readers of sensor_errors.NAME (the filter's matched IMU model, allan) name the key."""
+    assert run_cli("gnss", rest)[0] == 0
+    assert run_cli("corrupt", rest, "--preset", "tactical", "--name", "t")[0] == 0
+    settings = json.loads((rest / "run.json").read_text())
+    if errors is None:
+        del settings["sensor_errors"]["t"]["errors"]
+    else:
+        settings["sensor_errors"]["t"]["errors"] = errors
+    (rest / "run.json").write_text(json.dumps(settings))
+    name, *flags = command
+    status, _, err = run_cli(name, rest, *flags)
+    assert status == 2
+    one_line(err, "run.json", words)
 
 
 def test_deep_or_long_yaml_is_one_line(rest, tmp_path, run_cli):

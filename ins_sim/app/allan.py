@@ -24,7 +24,7 @@ from ins_sim.files import checks, imu_log, outputs, runs, tables
 from ins_sim.inputs import run as run_input
 from ins_sim.report import allan_page, plots
 from ins_sim.report.text import text_table
-from ins_sim.sensors.error_model import errors_from_mapping
+from ins_sim.sensors.error_model import recorded_errors
 
 CSV_DECIMALS = 12
 """Digits after the point of allan.csv's deviations: accelerometers' reach 1e-6 m/s^2."""
@@ -60,14 +60,11 @@ def allan(run_dir, imu, out=None, force=False):
     corrupted = imu_log.read_log(inp.imu_path, rate_hz=inp.rate_hz)
     if len(ideal) != len(corrupted) or not np.array_equal(ideal.t_s, corrupted.t_s):
         raise InputError(inp.imu_path, f"does not have the sample times of {runs.IMU_NAME}")
-    entries = inp.settings.get("sensor_errors") or {}
-    entry = next(
-        (v for v in entries.values() if isinstance(v, dict) and v.get("imu") == file_name), None
-    )
     settings_path = run_dir / runs.SETTINGS_NAME
-    if entry is None:
+    found = recorded_errors(inp.settings, file_name, settings_path)
+    if found is None:
         raise InputError(settings_path, f"no sensor_errors entry records {file_name}")
-    errors = errors_from_mapping(entry.get("errors"), settings_path)
+    errors = found[1]
     dt_s = 1.0 / inp.rate_hz
     fit = fit_log(ideal, corrupted, errors, inp.rate_hz)
     if fit.samples * dt_s < MIN_STATIONARY_S:

@@ -28,6 +28,23 @@ class EachOf:
 
 
 SENSOR_ERRORS_ENTRY = {"imu": TEXT, "seed": INTEGER, "preset": Optional(TEXT), "errors": {}}
+GNSS_ENTRY = {
+    "file": TEXT,
+    "seed": INTEGER,
+    "settings": {
+        "rate_hz": NUMBER,
+        "latency_s": NUMBER,
+        "sigma_m": [NUMBER],
+        "vel_sigma_mps": NUMBER,
+        "markov_sigma_m": [NUMBER],
+        "markov_tau_s": NUMBER,
+        "outages": [[NUMBER]],
+        "outlier_rate": NUMBER,
+        "outlier_m": NUMBER,
+        "lever_arm_m": [NUMBER],
+    },
+}
+"""gnss.NAME (sensors.gnss.record); the settings' ranges are checked where they are read."""
 SCHEMA = {
     "scenario": TEXT,
     "scenario_file": TEXT,
@@ -39,6 +56,7 @@ SCHEMA = {
     "imu": {"rate_hz": NUMBER, "lever_arm_m": [NUMBER], "increments": TEXT},
     "seed": Optional(INTEGER),
     "sensor_errors": Optional(EachOf(SENSOR_ERRORS_ENTRY)),
+    "gnss": Optional(EachOf(GNSS_ENTRY)),
     "phases": [{"name": TEXT, "start_s": NUMBER, "kind": TEXT, "targets": EachOf(NUMBER)}],
     "liftoff": Optional({"t_s": NUMBER, "vc_mps": NUMBER}),
     "versions": EachOf(TEXT),

@@ -28,7 +28,7 @@ from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks, runs
 from ins_sim.files.gnss_file import SIGMAS, VELOCITY, read_gnss
 from ins_sim.files.yaml_keys import load_mapping
-from ins_sim.sensors.error_model import SensorErrors, errors_from_mapping
+from ins_sim.sensors.error_model import SensorErrors, errors_from_mapping, recorded_errors
 from ins_sim.sensors.gnss import MAX_SIGMA_M, MAX_VEL_SIGMA_MPS, settings_from_mapping
 from ins_sim.sensors.presets import PRESETS
 
@@ -135,6 +135,12 @@ def recorded_receiver(inp, name, parameter):
             f"run.json records no GNSS settings named {name!r}"
             + (f"; it records {', '.join(recorded)}" if recorded else ""),
         )
+    if not isinstance(recorded[name].get("settings"), dict):
+        raise InputError(
+            inp.run_dir / runs.SETTINGS_NAME,
+            f"key gnss.{name}.settings should be a mapping of the receiver's settings, found "
+            f"{checks.shown(recorded[name].get('settings'))}",
+        )
     receiver = settings_from_mapping(
         recorded[name].get("settings"),
         inp.run_dir / runs.SETTINGS_NAME,
@@ -191,12 +197,7 @@ def gnss_settings(inp, gnss, gnss_sigma_m=None, gnss_vel_sigma_mps=None):
     )
     arm, latency_s, unmodelled, source = (0.0, 0.0, 0.0), 0.0, (), f"{path.name}, no record"
     if name is not None:
-        settings_path = inp.run_dir / runs.SETTINGS_NAME
-        entry = gnss_records(inp)[name]
-        record = entry.get("settings") if isinstance(entry, dict) else None
-        receiver = settings_from_mapping(
-            record, settings_path, label=lambda key: f"key gnss.{name}.settings.{key}"
-        )
+        receiver, _ = recorded_receiver(inp, name, "gnss")
         arm, latency_s = receiver.lever_arm_m, receiver.latency_s
         source = f"run.json gnss.{name}"
         unmodelled = tuple(
@@ -265,17 +266,10 @@ def imu_model_of(inp, imu_model=None):
         section = load_mapping(path)
         return errors_from_mapping(section.data, path), str(path)
     file_name = inp.imu_path.name
-    entries = inp.settings.get("sensor_errors") if inp.run_dir is not None else None
     settings_path = (inp.run_dir or inp.imu_path.parent) / runs.SETTINGS_NAME
-    if isinstance(entries, dict):
-        for name, entry in entries.items():
-            if isinstance(entry, dict) and entry.get("imu") == file_name:
-                errors = errors_from_mapping(
-                    entry.get("errors"),
-                    settings_path,
-                    label=lambda key, name=name: f"key sensor_errors.{name}.errors.{key}",
-                )
-                return errors, f"run.json sensor_errors.{name}"
+    found = None if inp.run_dir is None else recorded_errors(inp.settings, file_name, settings_path)
+    if found is not None:
+        return found[1], f"run.json sensor_errors.{found[0]}"
     what = (
         f"{file_name} is the ideal log"
         if file_name == runs.IMU_NAME

@@ -235,6 +235,29 @@ def record(errors, seed, imu_name, preset=None):
     }
 
 
+def recorded_errors(settings, imu_name, path):
+    """(NAME, SensorErrors) of the entry of run.json's sensor_errors (``settings``, read from
+    ``path``) that records the log ``imu_name``, or None; InputError naming the key of an
+    entry without a mapping of errors or with a bad one."""
+    entries = settings.get("sensor_errors")
+    for name, entry in (entries or {}).items():
+        if not isinstance(entry, dict) or entry.get("imu") != imu_name:
+            continue
+        errors = entry.get("errors")
+        if not isinstance(errors, dict):
+            raise InputError(
+                path,
+                f"key sensor_errors.{name}.errors should be a mapping of sensor-error settings, "
+                f"found {checks.shown(errors)}",
+            )
+
+        def label(key, name=name):
+            return f"key sensor_errors.{name}.errors.{key}"
+
+        return name, errors_from_mapping(errors, path, label=label)
+    return None
+
+
 def markov_coefficients(sigma, time_s, dt_s):
     """Exact discretisation of a first-order Gauss-Markov process over a step dt.
 

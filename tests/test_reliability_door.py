@@ -107,3 +107,26 @@ def test_a_seed_of_thousands_of_digits_is_one_line(rest, run_cli, command):
     status, _, err = run_cli(command, rest, *runs, "--seed", "7" * 5000)
     assert status == 2
     one_line(err, "--seed: expected a non-negative integer of at most 20 digits, found 5000")
+
+
+@pytest.mark.parametrize(
+    ("command", "flags", "words"),
+    [
+        (("montecarlo",), ("--runs",), "--runs: number of runs: expected a non-negative integer"),
+        (("montecarlo", "--runs", "3"), ("--workers",), "--workers: expected a positive number"),
+        (("montecarlo", "--runs", "3"), ("--dashboard-port",), "--dashboard-port: expected a port"),
+        (("class",), ("--out", "CLASS", "--students"), "--students: expected 1 to 500 students"),
+        (("navigate",), ("--vertical", "baro2", "--baro-seed"), "--baro-seed: expected a non-neg"),
+    ],
+)
+def test_every_whole_number_flag_of_thousands_of_digits_is_one_line(
+    rest, tmp_path, run_cli, command, flags, words
+):
+    """argparse's int refuses 5 000 digits with its usage and the whole text; each whole-number
+    flag instead gives the command's own line, the value cut short."""
+    name, *more = command
+    flags = [str(tmp_path / "class") if f == "CLASS" else f for f in flags]
+    status, _, err = run_cli(name, rest, *more, *flags, "7" * 5000)
+    assert status == 2
+    one_line(err, words)
+    assert len(err) < 300, err

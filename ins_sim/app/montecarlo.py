@@ -83,7 +83,7 @@ def receiver_of(inp, gnss_settings):
     if not isinstance(gnss_settings, str) or inp.run_dir is None:
         raise InputError(
             Parameter("gnss_settings"),
-            f"expected a GNSS settings name run.json records, found {gnss_settings!r}",
+            f"expected a GNSS settings name run.json records, found {checks.shown(gnss_settings)}",
         )
     return run_aiding.recorded_receiver(inp, gnss_settings, "gnss_settings")[0]
 

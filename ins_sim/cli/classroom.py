@@ -11,7 +11,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import seed_value
+    from ins_sim.cli.options import whole_value
     from ins_sim.practicum.classroom import DEFAULT_PRESET
     from ins_sim.sensors.presets import PRESETS
 
@@ -20,7 +20,9 @@ def configure(p):
         metavar="RUN_OR_SCENARIO",
         help="run directory, or a scenario (packaged name or YAML file) to fly",
     )
-    p.add_argument(flag("students"), type=int, help="number of students (default: the roster's)")
+    p.add_argument(
+        flag("students"), type=whole_value, help="number of students (default: the roster's)"
+    )
     p.add_argument(flag("roster"), type=Path, help="file of the students' names, one a line")
     p.add_argument(
         flag("preset"),
@@ -29,7 +31,7 @@ def configure(p):
         help=f"sensor errors each variant draws (default {DEFAULT_PRESET})",
     )
     p.add_argument(
-        flag("seed"), type=seed_value, default=0, help="the class's random seed (default 0)"
+        flag("seed"), type=whole_value, default=0, help="the class's random seed (default 0)"
     )
     p.add_argument(
         flag("heading_step_deg"),

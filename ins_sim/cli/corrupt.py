@@ -9,11 +9,11 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_error_flags, add_force, add_run, seed_value
+    from ins_sim.cli.options import add_error_flags, add_force, add_run, whole_value
 
     add_run(p)
     p.add_argument(
-        flag("seed"), type=seed_value, default=0, help="seed of the random terms (default 0)"
+        flag("seed"), type=whole_value, default=0, help="seed of the random terms (default 0)"
     )
     p.add_argument(
         flag("name"),

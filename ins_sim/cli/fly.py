@@ -13,7 +13,7 @@ EXAMPLES = """examples:
 
 
 def configure(p):
-    from ins_sim.cli.options import add_fgfs_flags, seed_value
+    from ins_sim.cli.options import add_fgfs_flags, whole_value
 
     p.add_argument(
         "scenario",
@@ -32,7 +32,7 @@ def configure(p):
         type=float,
         help="stop this many seconds of flight after the alignment, s",
     )
-    p.add_argument(flag("seed"), type=seed_value, help="random seed, over the scenario's")
+    p.add_argument(flag("seed"), type=whole_value, help="random seed, over the scenario's")
     p.add_argument(
         flag("force"),
         action="store_true",

@@ -12,7 +12,7 @@ OUTAGE = "START_S:DURATION_S"
 
 
 def configure(p):
-    from ins_sim.cli.options import add_force, add_run, seed_value
+    from ins_sim.cli.options import add_force, add_run, whole_value
     from ins_sim.sensors.gnss import GnssSettings
 
     d = GnssSettings()
@@ -20,7 +20,7 @@ def configure(p):
     p.add_argument(
         flag("name"), default="gnss", help="NAME of gnss-NAME.csv (default gnss: gnss.csv)"
     )
-    p.add_argument(flag("seed"), type=seed_value, default=0, help="seed of the errors (default 0)")
+    p.add_argument(flag("seed"), type=whole_value, default=0, help="seed of the errors (default 0)")
     p.add_argument(
         flag("rate_hz"),
         type=float,

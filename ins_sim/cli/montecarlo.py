@@ -22,7 +22,7 @@ def configure(p):
         add_error_flags,
         add_force,
         add_run,
-        seed_value,
+        whole_value,
     )
     from ins_sim.nav.config import Gravity, Vertical
 
@@ -30,13 +30,13 @@ def configure(p):
     p.add_argument(
         flag("n_runs"),
         dest="n_runs",
-        type=int,
+        type=whole_value,
         required=True,
         help="number of realizations N (>= 2)",
     )
     p.add_argument(
         flag("seed"),
-        type=seed_value,
+        type=whole_value,
         default=0,
         help="seed S; realization k draws from (S, k) (default 0)",
     )
@@ -75,7 +75,7 @@ def configure(p):
     where = p.add_mutually_exclusive_group()
     where.add_argument(
         flag("workers"),
-        type=int,
+        type=whole_value,
         default=os.cpu_count() or 1,
         help="worker processes of the local Dask cluster on 127.0.0.1 (default: the cores)",
     )
@@ -84,7 +84,7 @@ def configure(p):
     )
     p.add_argument(
         flag("dashboard_port"),
-        type=int,
+        type=whole_value,
         help="serve the local cluster's Dask dashboard on 127.0.0.1:PORT (needs bokeh; "
         "default: none)",
     )

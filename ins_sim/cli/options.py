@@ -12,10 +12,11 @@ from ins_sim.parameters import flag
 SEED_TEXT = re.compile(r"[+-]?[0-9]+\Z")
 
 
-def seed_value(text):
-    """A --seed flag's value: the int of a whole number, else the text itself; the command's
-    check (files.checks.check_seed, which bounds the digits) refuses what is no seed in one
-    line naming the flag, where argparse's refusal would print its usage and the whole text."""
+def whole_value(text):
+    """A whole-number flag's value (--seed, --runs, --workers, ...): the int of a whole number,
+    else the text itself; the command's check (files.checks.check_seed, which bounds the
+    digits, or its range check) refuses what is none in one line naming the flag, where
+    argparse's refusal would print its usage and the whole text, 5 000 digits included."""
     if not SEED_TEXT.match(text):
         return text
     try:
@@ -66,7 +67,7 @@ def add_altimeter_flags(p, seed):
         p.add_argument(
             flag("altimeter.seed"),
             dest="baro_seed",
-            type=int,
+            type=whole_value,
             default=0,
             help="seed of the altimeter noise (default 0)",
         )

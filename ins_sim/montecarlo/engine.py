@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ins_sim.exceptions import InputError, Parameter, named
-from ins_sim.files import atomic, tables
+from ins_sim.files import atomic, checks, tables
 from ins_sim.montecarlo.realization import realize, reference_errors
 
 BATCH_RUNS = 10
@@ -66,12 +66,13 @@ def check_cluster(workers, scheduler, dashboard_port=None):
         found = SCHEDULER.fullmatch(scheduler)
         if not found or not 0 < int(found[2]) < 65536:
             raise InputError(
-                Parameter("scheduler"), f"expected tcp://HOST:PORT, found {scheduler!r}"
+                Parameter("scheduler"), f"expected tcp://HOST:PORT, found {checks.shown(scheduler)}"
             )
         return
     if not _positive_int(workers):
         raise InputError(
-            Parameter("workers"), f"expected a positive number of workers, found {workers!r}"
+            Parameter("workers"),
+            f"expected a positive number of workers, found {checks.shown(workers)}",
         )
     if workers > MAX_WORKERS:
         raise InputError(
@@ -81,7 +82,8 @@ def check_cluster(workers, scheduler, dashboard_port=None):
         _positive_int(dashboard_port) and dashboard_port < 65536
     ):
         raise InputError(
-            Parameter("dashboard_port"), f"expected a port of 1 to 65535, found {dashboard_port!r}"
+            Parameter("dashboard_port"),
+            f"expected a port of 1 to 65535, found {checks.shown(dashboard_port)}",
         )
 
 

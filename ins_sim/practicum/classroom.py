@@ -125,7 +125,8 @@ def student_names(students, roster):
         or not 1 <= students <= MAX_STUDENTS
     ):
         raise InputError(
-            Parameter("students"), f"expected 1 to {MAX_STUDENTS} students, found {students!r}"
+            Parameter("students"),
+            f"expected 1 to {MAX_STUDENTS} students, found {checks.shown(students)}",
         )
     if roster is not None:
         names = read_roster(roster)

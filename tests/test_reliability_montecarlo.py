@@ -186,3 +186,26 @@ def test_a_damaged_batch_counts_as_absent(tmp_path):
     batches.path(0).write_bytes(b"PK\x03\x04" + b"\x00" * 40)
     assert batches.load(20, SHAPE, 2) == {}
     batches.release()
+
+
+def test_a_real_dask_worker_given_as_the_scheduler_is_named(make_run, tmp_path, run_cli):
+    """A worker greets as every Dask server does, so the handshake lets it by; its refusal of
+    the client's first request is one line saying it is no scheduler."""
+    from distributed import LocalCluster
+
+    run = make_run(tmp_path / "rest", duration_s=190.0)
+    with LocalCluster(
+        n_workers=1,
+        processes=False,
+        protocol="tcp",
+        host="127.0.0.1",
+        dashboard_address=None,
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+    ) as cluster:
+        (worker,) = cluster.scheduler_info["workers"]
+        assert worker.startswith("tcp://127.0.0.1:")
+        status, _, err = run_cli("montecarlo", run, "--runs", "3", "--scheduler", worker)
+    assert status == 2
+    assert err.count("\n") == 1
+    assert f"--scheduler: the peer at {worker} speaks Dask but is a Worker, not a scheduler" in err
+    assert sorted(p.name for p in run.iterdir()) == ["imu.txt", "run.json", "truth.csv"]

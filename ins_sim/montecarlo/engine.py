@@ -19,6 +19,8 @@ past CONNECT_TIMEOUT_S, or answers anything else (an HTTP service, an SSH server
 in one line before distributed.Client is given the address.
 """
 
+import asyncio
+import concurrent.futures
 import contextlib
 import fcntl
 import hashlib
@@ -105,10 +107,11 @@ def _receive(sock, n, deadline):
 
 def check_scheduler(address, timeout_s=None):
     """InputError (parameter scheduler) unless a Dask scheduler answers at ``address``
-    (tcp://HOST:PORT) within ``timeout_s`` (default CONNECT_TIMEOUT_S) in all: its first
-    message, the handshake, must arrive whole, framed as distributed.comm.tcp frames it (a
-    little-endian length, then distributed.protocol's frames) and decode by distributed's own
-    protocol to a mapping. Nothing but the connection is sent."""
+        (tcp://HOST:PORT) within ``timeout_s`` (default CONNECT_TIMEOUT_S) in all: its first
+        message, the handshake, must arrive whole, framed as distributed.comm.tcp frames it (a
+        little-endian length, then distributed.protocol's frames) and decode by distributed's own
+        protocol to a mapping; then its reply to Dask's identity request must name a scheduler (a
+    worker greets alike)."""
     from distributed.protocol import loads
     from distributed.protocol.utils import unpack_frames
 
@@ -145,6 +148,29 @@ def check_scheduler(address, timeout_s=None):
             f"the peer at {address} is not a Dask scheduler (its first bytes are not Dask's "
             "handshake)",
         ) from None
+    # in a thread of its own: the caller may be running an event loop (a notebook)
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        left_s = max(deadline - time.monotonic(), 1.0)
+        kind = pool.submit(asyncio.run, _identity_type(address, left_s)).result()
+    if kind != "Scheduler":
+        raise InputError(
+            where,
+            f"the peer at {address} speaks Dask but is a {checks.shown(kind)[1:-1]}, not a "
+            "scheduler (a worker's or a nanny's port?)",
+        )
+
+
+async def _identity_type(address, timeout_s):
+    """The ``type`` a Dask server at ``address`` gives in reply to the identity request every
+    one of them answers ("Scheduler", "Worker", "Nanny"), or None."""
+    from distributed.core import rpc
+
+    try:
+        async with rpc(address, timeout=timeout_s) as peer:
+            identity = await asyncio.wait_for(peer.identity(), timeout_s)
+    except (OSError, TimeoutError):
+        return None
+    return identity.get("type") if isinstance(identity, dict) else None
 
 
 @contextlib.contextmanager

@@ -130,3 +130,16 @@ def test_every_whole_number_flag_of_thousands_of_digits_is_one_line(
     assert status == 2
     one_line(err, words)
     assert len(err) < 300, err
+
+
+@pytest.mark.parametrize(
+    "command", [("export", "--kml", "X.kml", "--nav"), ("replay", "--fgfs", "5599", "--nav")]
+)
+def test_a_bad_result_name_is_blamed_on_the_flag_that_gave_it(rest, tmp_path, run_cli, command):
+    """export --nav and replay --nav name a navigation result: a bad one is --nav's, not the
+    --name of navigate that files.runs.result_paths checks for."""
+    name, *flags = command
+    flags = [str(tmp_path / f) if f.endswith(".kml") else f for f in flags]
+    status, _, err = run_cli(name, rest, *flags, "-1")
+    assert status == 2
+    one_line(err, "--nav: result name '-1' may hold only letters")

@@ -31,7 +31,7 @@ def tracks(run_dir, nav_name=None):
         if at < len(truth):
             marks.append(("lift-off", points(truth, [at])[0]))
     marks.append(("end, truth", lines["truth"][-1]))
-    nav_path = runs.result_paths(run_dir, nav_name)["nav"]
+    nav_path = runs.result_paths(run_dir, nav_name, "nav_name")["nav"]
     if nav_path.is_file():
         nav = tables.read_csv(nav_path)
         label = "navigation" if nav_name is None else f"navigation {nav_name}"
@@ -67,7 +67,7 @@ def run(run_dir=None, *, nav_name=None, kml=None, gpx=None):
         [
             run_dir / runs.TRUTH_NAME,
             run_dir / runs.SETTINGS_NAME,
-            runs.result_paths(run_dir, nav_name)["nav"],
+            runs.result_paths(run_dir, nav_name, "nav_name")["nav"],
         ],
         elsewhere="give another file to write",
     )

@@ -61,14 +61,15 @@ def gnss_file_name(name):
     return "gnss.csv" if name == GNSS_NAME else f"gnss-{name}.csv"
 
 
-def result_paths(out_dir, name=None):
+def result_paths(out_dir, name=None, parameter="name"):
     """{kind: path} of the files of one navigation result (RESULT_FILES); a result ``name``
-    (checks.check_name) gives nav-NAME.csv, errors-NAME.csv and so on."""
+    (checks.check_name; a bad one named as ``parameter``) gives nav-NAME.csv, errors-NAME.csv
+    and so on."""
     if name is not None:
-        checks.check_name(name, Parameter("name"), "result name")
+        checks.check_name(name, Parameter(parameter), "result name")
         if name == SMOOTHED[1:] or name.endswith(SMOOTHED):
             raise InputError(
-                Parameter("name"),
+                Parameter(parameter),
                 f"result name {name!r} may not end in {SMOOTHED[1:]!r}: it would name the "
                 "smoother's files of another result",
             )

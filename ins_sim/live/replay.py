@@ -52,7 +52,7 @@ def _table_path(run_dir, nav):
     if nav is None:
         path = Path(run_dir) / runs.TRUTH_NAME
     else:
-        path = runs.result_paths(run_dir, nav or None)["nav"]
+        path = runs.result_paths(run_dir, nav or None, "nav")["nav"]
     if not path.is_file():
         hint = (
             "" if nav is None else f"; navigate the run first (navigate RUN [{named('name')} NAME])"

@@ -162,6 +162,9 @@ def test_a_trajectory_of_another_log_of_the_run_is_recognised(tmp_path, run_cli)
     document = json.loads((folder / "grade.json").read_text())
     assert document["pass"] is False
     assert document["other_logs"]["imu-tactical.txt"] == 7 > document["other_logs"]["imu.txt"]
+    page = (folder / "grade.html").read_text()
+    assert "hint: looks like imu-tactical.txt (7 of 7 criteria met against it)" in page
+    assert page.index("hint: looks like") < page.index("<table")
 
 
 def truth_rows(**negated):

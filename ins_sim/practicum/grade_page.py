@@ -147,7 +147,8 @@ CAPTIONS = {
 
 
 def build(key, result, title=None):
-    """The text of grade.html of a Grade ``result`` of ``key``'s log."""
+    """The text of grade.html of a Grade ``result`` of ``key``'s log: the verdict and the
+    grader's hints (the lines ``grade`` prints after "hint:"), then the criteria."""
     d = result.document
     tr = d["trajectory"]
     title = title or f"Grade of {tr['path']}"
@@ -173,7 +174,14 @@ def build(key, result, title=None):
     return page.document(
         f"{title}: {verdict}",
         [
-            ("Criteria", [page.paragraph(verdict, bold=True), criteria_html(result.criteria)]),
+            (
+                "Criteria",
+                [
+                    page.paragraph(verdict, bold=True),
+                    *(page.paragraph(f"hint: {line}") for line in d["diagnosis"]),
+                    criteria_html(result.criteria),
+                ],
+            ),
             ("Trajectory", page.html_table(["", ""], facts)),
             ("Errors against the flight", page.summary_html(d["student"])),
             ("Reference solutions", references_html(d)),

@@ -294,3 +294,23 @@ def test_the_figure_has_one_legend_and_positions_in_km_when_large():
     fig.canvas.draw()
     box = legends[0].get_window_extent(fig.canvas.get_renderer())
     assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= fig.bbox.x1 and box.y1 <= fig.bbox.y1
+
+
+def test_the_printed_table_has_one_number_format_a_row():
+    """Issue 20's rule for every table: each row's numbers (one unit) share their decimals,
+    enough for the row's smallest to keep two significant digits; the dimensionless ratio has
+    three; a value that is not finite is "none"."""
+    from ins_sim.montecarlo.realization import ERRORS
+    from ins_sim.montecarlo.statistics import end_rows
+
+    errors = {
+        name: {"mean": [0.0, -0.01447], "std": [0.0, 0.3377], "p95": [0.0, 0.6172]}
+        for name in ERRORS
+    }
+    errors["north_m"].update(std_model=[0.0, 0.35], std_ratio=[0.0, 0.3377 / 0.35])
+    errors["east_m"]["std"] = [0.0, float("nan")]
+    for entry in errors.values():
+        entry["p99"] = [0.0, 1234.5]
+    rows = {row[0]: row for row in end_rows({"errors": errors})}
+    assert rows["north_m"][2:] == ["-0.014", "0.338", "0.350", "0.965", "0.617", "1234.500"]
+    assert rows["east_m"][2:] == ["-0.014", "none", "", "", "0.617", "1234.500"]

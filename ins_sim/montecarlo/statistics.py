@@ -16,6 +16,7 @@ import pandas as pd
 
 from ins_sim.analysis.covariance import OUTPUTS
 from ins_sim.montecarlo.realization import DRAWN_COLUMNS, ERRORS
+from ins_sim.report.text import formatter
 from ins_sim.scoring.nav_errors import ERROR_DECIMALS, MARKS_S, mark_indices
 
 PERCENTILES = (50, 95, 99)
@@ -110,25 +111,35 @@ def unit_of(name):
     return next(unit for unit, names in UNITS.items() if name in names)
 
 
-def _number(x):
-    return "none" if x is None or not np.isfinite(x) else f"{x:.4g}"
+RATIO_DECIMALS = 3
+"""Decimals of the std/model ratio (dimensionless)."""
+OF_THE_ROW = ("mean", "std", "std_model", "p95", "p99")
+"""The statistics of a row, in the row's unit: one number format (report.text.formatter)."""
 
 
 def end_rows(summary):
-    """Rows of the table at the end of navigation: the statistics and the model."""
+    """Rows of the table at the end of navigation: the statistics and the model, each row's
+    numbers of its unit in one format (report.text.formatter), the ratio with RATIO_DECIMALS;
+    "none" where a value is not finite, "" where the model has none."""
     rows = []
     for name in ERRORS:
         entry = summary["errors"][name]
+        last = {key: entry[key][-1] for key in (*OF_THE_ROW, "std_ratio") if key in entry}
+        finite = {k: v for k, v in last.items() if v is not None and np.isfinite(v)}
+        show = formatter([finite[k] for k in OF_THE_ROW if k in finite])
+
+        def cell(key, show=show, last=last, finite=finite):
+            if key not in last:
+                return ""
+            if key not in finite:
+                return "none"
+            return f"{finite[key]:.{RATIO_DECIMALS}f}" if key == "std_ratio" else show(finite[key])
+
         rows.append(
             [
                 name,
                 unit_of(name),
-                _number(entry["mean"][-1]),
-                _number(entry["std"][-1]),
-                _number(entry["std_model"][-1]) if "std_model" in entry else "",
-                _number(entry["std_ratio"][-1]) if "std_ratio" in entry else "",
-                _number(entry["p95"][-1]),
-                _number(entry["p99"][-1]),
+                *(cell(k) for k in ("mean", "std", "std_model", "std_ratio", "p95", "p99")),
             ]
         )
     return rows

@@ -161,3 +161,29 @@ def test_a_baro_mode_adds_the_altimeter_updates_and_its_bias(aided_dir, run_cli)
     # at the grid's points over the 60 s navigated (docs/filter.md), none in the alignment
     assert 55 <= len(altimeter) <= 62 and altimeter.min() >= 180.0
     assert set(altimeter.round(4)) <= set(grid["t_s"].round(4))
+
+
+def test_per_row_sigmas_reach_the_filter_over_the_flags(aided_dir, tmp_path, run_cli):
+    """docs/formats.md: a fixes file's sigma_h_m, sigma_v_m and sigma_vel_mps columns override
+    the flags. The run's fixes with per-row sigmas of 7 m, 9 m and 0.3 m/s, navigated with
+    flags that say 1, 2 and 0.05, give the filter of the plain fixes told 7, 9 and 0.3 by
+    flags: the same trajectory and sigmas to the last digit (and not those of 1, 2, 0.05)."""
+    fixes = pd.read_csv(aided_dir / "gnss.csv")
+    own = fixes.assign(sigma_h_m=7.0, sigma_v_m=9.0, sigma_vel_mps=0.3)
+    path = tmp_path / "rows.csv"
+    own.to_csv(path, index=False)
+    plain = tmp_path / "plain.csv"
+    fixes.to_csv(plain, index=False)
+    common = ("--imu", "imu-tactical.txt", "--no-report", "--out")
+    for name, gnss, sigma, vel in (
+        ("rows", path, "1,2", "0.05"),
+        ("flags", plain, "7,9", "0.3"),
+        ("told", plain, "1,2", "0.05"),
+    ):
+        args = ("navigate", aided_dir, *common, tmp_path / name, "--name", name, "--gnss", gnss)
+        status, _, err = run_cli(*args, "--gnss-sigma-m", sigma, "--gnss-vel-sigma-mps", vel)
+        assert status == 0, err
+    for table in ("nav", "filter"):
+        rows = (tmp_path / "rows" / f"{table}-rows.csv").read_bytes()
+        assert rows == (tmp_path / "flags" / f"{table}-flags.csv").read_bytes(), table
+        assert rows != (tmp_path / "told" / f"{table}-told.csv").read_bytes(), table

@@ -21,7 +21,7 @@ def configure(p):
         "(default: the preset, else custom)",
     )
     add_error_flags(p)
-    add_force(p, "imu-NAME.txt")
+    add_force(p, "the corrupted logs (imu-NAME.txt)")
 
 
 def run(args):

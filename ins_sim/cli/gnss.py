@@ -67,7 +67,7 @@ def configure(p):
         metavar="X,Y,Z",
         help="the antenna from the IMU in instrument axes (right wing, nose, up), m (default 0)",
     )
-    add_force(p, "gnss-NAME.csv")
+    add_force(p, "the GNSS fixes (gnss-NAME.csv)")
 
 
 def settings_of(args):

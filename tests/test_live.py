@@ -234,6 +234,20 @@ def test_flying_from_a_fake_flightgear_cockpit(tmp_path):
     _check_hand_flown(tmp_path / "hand", "fgfs")
 
 
+def _fly_from_cockpit(port, say, duration_s=None):
+    """bikf-circuit flown live from FlightGear's cockpit at 127.0.0.1:port, SPEED times real
+    time, pausing after 0.5 s of FlightGear's silence."""
+    return fly_live(
+        load_scenario(BIKF),
+        fgfs=str(port),
+        speed=SPEED,
+        pilot="fgfs",
+        duration_s=duration_s,
+        say=say,
+        controls_lost_s=0.5,
+    )
+
+
 def _restarted_flightgear(port, packet, first_s, silent_s, done):
     """A FlightGear that sends ``packet`` for first_s, falls silent (its sockets closed) for
     silent_s, then comes back as a new process would (new sockets) until ``done`` is set."""
@@ -257,15 +271,7 @@ def test_flightgear_falling_silent_pauses_the_flight_and_a_restart_resumes_it(tm
     fake.start()
     lines = []
     try:
-        flight = fly_live(
-            load_scenario(BIKF),
-            fgfs=str(port),
-            speed=SPEED,
-            pilot="fgfs",
-            duration_s=HAND_S,
-            say=lines.append,
-            controls_lost_s=0.5,
-        )
+        flight = _fly_from_cockpit(port, lines.append, duration_s=HAND_S)
     finally:
         done.set()
         fake.join(10)
@@ -285,14 +291,7 @@ def test_a_sigterm_while_paused_ends_the_run_and_keeps_it(tmp_path):
             os.kill(os.getpid(), signal.SIGTERM)
 
     with FakeFlightGear(port, controls=ctrls_packet(throttle=1.0), controls_for_s=0.5):
-        flight = fly_live(
-            load_scenario(BIKF),
-            fgfs=str(port),
-            speed=SPEED,
-            pilot="fgfs",
-            say=say,
-            controls_lost_s=0.5,
-        )
+        flight = _fly_from_cockpit(port, say)
     write_flight(flight, tmp_path / "quit")
     settings = tables.read_json(tmp_path / "quit" / "run.json")
     assert settings["end"]["reason"] == "quit" and settings["end"]["problem"] == "SIGTERM"

@@ -94,17 +94,22 @@ def test_a_closed_port_is_named(peer):
     refused_within(f"tcp://127.0.0.1:{port}", "no Dask scheduler answers at")
 
 
-def test_a_real_dask_scheduler_passes_the_handshake():
+def in_process_cluster(n_workers):
+    """A real Dask scheduler (and ``n_workers`` workers) in this process, on 127.0.0.1 TCP."""
     from distributed import LocalCluster
 
-    with LocalCluster(
-        n_workers=0,
+    return LocalCluster(
+        n_workers=n_workers,
         processes=False,
         protocol="tcp",
         host="127.0.0.1",
         dashboard_address=None,
         scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-    ) as cluster:
+    )
+
+
+def test_a_real_dask_scheduler_passes_the_handshake():
+    with in_process_cluster(0) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tcp://127.0.0.1:")
         engine.check_scheduler(address, timeout_s=5.0)
@@ -191,17 +196,8 @@ def test_a_damaged_batch_counts_as_absent(tmp_path):
 def test_a_real_dask_worker_given_as_the_scheduler_is_named(make_run, tmp_path, run_cli):
     """A worker greets as every Dask server does, so the handshake lets it by; its refusal of
     the client's first request is one line saying it is no scheduler."""
-    from distributed import LocalCluster
-
     run = make_run(tmp_path / "rest", duration_s=190.0)
-    with LocalCluster(
-        n_workers=1,
-        processes=False,
-        protocol="tcp",
-        host="127.0.0.1",
-        dashboard_address=None,
-        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-    ) as cluster:
+    with in_process_cluster(1) as cluster:
         (worker,) = cluster.scheduler_info["workers"]
         assert worker.startswith("tcp://127.0.0.1:")
         status, _, err = run_cli("montecarlo", run, "--runs", "3", "--scheduler", worker)

@@ -135,16 +135,11 @@ def recorded_receiver(inp, name, parameter):
             f"run.json records no GNSS settings named {name!r}"
             + (f"; it records {', '.join(recorded)}" if recorded else ""),
         )
-    if not isinstance(recorded[name].get("settings"), dict):
-        raise InputError(
-            inp.run_dir / runs.SETTINGS_NAME,
-            f"key gnss.{name}.settings should be a mapping of the receiver's settings, found "
-            f"{checks.shown(recorded[name].get('settings'))}",
-        )
     receiver = settings_from_mapping(
         recorded[name].get("settings"),
         inp.run_dir / runs.SETTINGS_NAME,
         label=lambda key: f"key gnss.{name}.settings.{key}",
+        whole=f"key gnss.{name}.settings",
     )
     return receiver, recorded[name].get("seed")
 

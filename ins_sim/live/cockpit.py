@@ -70,18 +70,27 @@ class FlightGearCockpit:
             f"waiting for FlightGear's controls on {address.local}:{address.controls_port} "
             "(start fgfs as above)"
         )
+        if self._wait("still waiting for FlightGear's controls"):
+            raise KeyboardInterrupt  # Ctrl-C or SIGTERM before any flight: nothing to keep
+        say("FlightGear answered")
+
+    def _wait(self, still):
+        """Send the held state every WAIT_PACKET_S until FlightGear's controls come (taken,
+        None returned) or ``stopped()`` says why not (returned); ``still`` said every
+        WAIT_MESSAGE_EVERY_S."""
         told_s = self.clock()
         while not self.receiver.poll():
-            if stopped():  # Ctrl-C or SIGTERM before any flight: nothing to keep
-                raise KeyboardInterrupt
-            send_state()
+            stop = self._stopped()
+            if stop:
+                return stop
+            self._send_state()
             time.sleep(WAIT_PACKET_S)
             if self.clock() - told_s >= WAIT_MESSAGE_EVERY_S:
-                say("still waiting for FlightGear's controls")
+                self._say(still)
                 told_s = self.clock()
         self._last_packet_s = self.clock()
         self._controls = controls_of(self.receiver.latest)
-        say("FlightGear answered")
+        return None
 
     def controls(self):
         """The person's latest controls (flight.hand.Controls)."""
@@ -107,18 +116,10 @@ class FlightGearCockpit:
             + (f" with\n  {self.restart}" if self.restart else "")
             + "\nand the flight goes on; Ctrl-C ends it here, kept"
         )
-        since_s = told_s = self.clock()
-        while not self.receiver.poll():
-            stop = self._stopped()
-            if stop:
-                return stop
-            self._send_state()
-            time.sleep(WAIT_PACKET_S)
-            if self.clock() - told_s >= WAIT_MESSAGE_EVERY_S:
-                say(f"paused at t = {t_s:.1f} s: still waiting for FlightGear's controls")
-                told_s = self.clock()
-        self._last_packet_s = self.clock()
-        self._controls = controls_of(self.receiver.latest)
+        since_s = self.clock()
+        stop = self._wait(f"paused at t = {t_s:.1f} s: still waiting for FlightGear's controls")
+        if stop:
+            return stop
         self._resumed()
         say(
             f"FlightGear answered after {self._last_packet_s - since_s:.0f} s: the flight goes "

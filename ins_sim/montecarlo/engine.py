@@ -107,10 +107,10 @@ def _receive(sock, n, deadline):
 
 def check_scheduler(address, timeout_s=None):
     """InputError (parameter scheduler) unless a Dask scheduler answers at ``address``
-        (tcp://HOST:PORT) within ``timeout_s`` (default CONNECT_TIMEOUT_S) in all: its first
-        message, the handshake, must arrive whole, framed as distributed.comm.tcp frames it (a
-        little-endian length, then distributed.protocol's frames) and decode by distributed's own
-        protocol to a mapping; then its reply to Dask's identity request must name a scheduler (a
+    (tcp://HOST:PORT) within ``timeout_s`` (default CONNECT_TIMEOUT_S) in all: its first
+    message, the handshake, must arrive whole, framed as distributed.comm.tcp frames it (a
+    little-endian length, then distributed.protocol's frames) and decode by distributed's own
+    protocol to a mapping; then its reply to Dask's identity request must name a scheduler (a
     worker greets alike)."""
     from distributed.protocol import loads
     from distributed.protocol.utils import unpack_frames

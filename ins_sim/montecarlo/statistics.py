@@ -113,8 +113,8 @@ def unit_of(name):
 
 RATIO_DECIMALS = 3
 """Decimals of the std/model ratio (dimensionless)."""
-OF_THE_ROW = ("mean", "std", "std_model", "p95", "p99")
-"""The statistics of a row, in the row's unit: one number format (report.text.formatter)."""
+END_COLUMNS = ("mean", "std", "std_model", "std_ratio", "p95", "p99")
+"""The end table's statistics after the name and unit; all but the ratio in the row's unit."""
 
 
 def end_rows(summary):
@@ -124,22 +124,18 @@ def end_rows(summary):
     rows = []
     for name in ERRORS:
         entry = summary["errors"][name]
-        last = {key: entry[key][-1] for key in (*OF_THE_ROW, "std_ratio") if key in entry}
-        finite = {k: v for k, v in last.items() if v is not None and np.isfinite(v)}
-        show = formatter([finite[k] for k in OF_THE_ROW if k in finite])
-
-        def cell(key, show=show, last=last, finite=finite):
+        last = {k: entry[k][-1] for k in END_COLUMNS if k in entry}
+        last = {k: v if v is not None and np.isfinite(v) else None for k, v in last.items()}
+        show = formatter([v for k, v in last.items() if k != "std_ratio" and v is not None])
+        cells = []
+        for key in END_COLUMNS:
             if key not in last:
-                return ""
-            if key not in finite:
-                return "none"
-            return f"{finite[key]:.{RATIO_DECIMALS}f}" if key == "std_ratio" else show(finite[key])
-
-        rows.append(
-            [
-                name,
-                unit_of(name),
-                *(cell(k) for k in ("mean", "std", "std_model", "std_ratio", "p95", "p99")),
-            ]
-        )
+                cells.append("")
+            elif last[key] is None:
+                cells.append("none")
+            elif key == "std_ratio":
+                cells.append(f"{last[key]:.{RATIO_DECIMALS}f}")
+            else:
+                cells.append(show(last[key]))
+        rows.append([name, unit_of(name), *cells])
     return rows

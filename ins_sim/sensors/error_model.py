@@ -137,7 +137,7 @@ def _matrix(value, where, key):
     return rows
 
 
-def errors_from_mapping(mapping, where, label=None):
+def errors_from_mapping(mapping, where, label=None, whole="sensor errors"):
     """SensorErrors from a mapping (run.json, a scenario's YAML, the command line's flags).
 
     Parameters
@@ -151,6 +151,8 @@ def errors_from_mapping(mapping, where, label=None):
     label : callable or None
         label(key) spells a key in messages (default "key NAME"; the command line passes
         its flag's name).
+    whole : str
+        How messages name the mapping itself when it is none (run.json's key of it).
 
     Returns
     -------
@@ -165,7 +167,8 @@ def errors_from_mapping(mapping, where, label=None):
     """
     if not isinstance(mapping, dict):
         raise InputError(
-            where, f"sensor errors: expected a mapping of settings, found {checks.shown(mapping)}"
+            where,
+            f"{whole} should be a mapping of sensor-error settings, found {checks.shown(mapping)}",
         )
     label = label or (lambda key: f"key {key}")
     known = {f.name for f in fields(SensorErrors)}
@@ -237,24 +240,18 @@ def record(errors, seed, imu_name, preset=None):
 
 def recorded_errors(settings, imu_name, path):
     """(NAME, SensorErrors) of the entry of run.json's sensor_errors (``settings``, read from
-    ``path``) that records the log ``imu_name``, or None; InputError naming the key of an
-    entry without a mapping of errors or with a bad one."""
+    ``path``) that records the log ``imu_name``, or None; InputError naming the key of a bad
+    entry (errors_from_mapping)."""
     entries = settings.get("sensor_errors")
     for name, entry in (entries or {}).items():
         if not isinstance(entry, dict) or entry.get("imu") != imu_name:
             continue
-        errors = entry.get("errors")
-        if not isinstance(errors, dict):
-            raise InputError(
-                path,
-                f"key sensor_errors.{name}.errors should be a mapping of sensor-error settings, "
-                f"found {checks.shown(errors)}",
-            )
 
         def label(key, name=name):
             return f"key sensor_errors.{name}.errors.{key}"
 
-        return name, errors_from_mapping(errors, path, label=label)
+        whole = f"key sensor_errors.{name}.errors"
+        return name, errors_from_mapping(entry.get("errors"), path, label=label, whole=whole)
     return None
 
 

@@ -124,13 +124,16 @@ def _outage(value):
     return (start_s, duration_s)
 
 
-def settings_from_mapping(mapping, where, label=None):
+def settings_from_mapping(mapping, where, label=None, whole="GNSS settings"):
     """GnssSettings from a mapping (a scenario's ``gnss.NAME``, run.json, the command line's
     values): keys are the fields of GnssSettings; InputError naming ``where`` and the key
-    (``label(key)``, default "key KEY") for an unknown key or a bad value."""
+    (``label(key)``, default "key KEY") for an unknown key or a bad value, or the mapping
+    (``whole``) when it is none."""
     if not isinstance(mapping, dict):
         raise InputError(
-            where, f"GNSS settings: expected a mapping of settings, found {checks.shown(mapping)}"
+            where,
+            f"{whole} should be a mapping of the receiver's settings, found "
+            f"{checks.shown(mapping)}",
         )
     label = label or (lambda key: f"key {key}")
     known = {f.name for f in fields(GnssSettings)}

@@ -16,6 +16,7 @@ from ins_sim.app import gnss as gnss_app
 from ins_sim.app.aided_result import UPDATE_COLUMNS
 from ins_sim.sensors.error_model import errors_from_mapping
 from ins_sim.sensors.gnss import GnssSettings
+from ins_sim.sensors.presets import PRESETS
 
 SIGMA_COLUMNS = [
     "sigma_north_m",
@@ -113,11 +114,21 @@ def test_same_inputs_give_the_same_bytes(aided_dir, tmp_path, run_cli):
             assert path.read_bytes() == (copy / path.name).read_bytes(), path.name
 
 
-def test_a_filter_told_a_better_imu_than_the_log_s_fails_the_share_check(aided_dir, run_cli):
-    """The check can fail: the tactical log navigated by a filter told it is navigation grade
-    (biases 100 times smaller) leaves its 3 sigma bands, where the matched filter does not."""
+def test_a_filter_told_a_better_imu_than_the_log_s_fails_the_share_check(
+    aided_dir, run_cli, tmp_path
+):
+    """The check can fail: the tactical log navigated by a filter told every error of the
+    tactical preset is 100 times smaller leaves its 3 sigma bands, where the matched filter
+    does not."""
+    better = tmp_path / "better.yaml"
+    better.write_text(
+        "".join(
+            f"{key}: {json.dumps((np.asarray(value) / 100.0).tolist())}\n"
+            for key, value in PRESETS["tactical"]["errors"].items()
+        )
+    )
     shares, notes = {}, {}
-    for name, more in (("matched", ()), ("told_better", ("--imu-model", "navigation"))):
+    for name, more in (("matched", ()), ("told_better", ("--imu-model", str(better)))):
         out = _navigate(run_cli, aided_dir, name, "--no-report", *more)
         notes[name] = {
             named

@@ -19,7 +19,7 @@ from ins_sim.exceptions import InputError
 from ins_sim.flight.gnss import simulate
 from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
 from ins_sim.nav.config import NavigatorConfig
-from ins_sim.nav.filter_kernel import _system, _transition
+from ins_sim.nav.filter_kernel import MISALIGNED, _system, _transition
 from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 from ins_sim.sensors.gnss import GnssSettings
@@ -93,11 +93,15 @@ def test_the_gate_rejects_the_injected_outliers():
     assert gated == expected
 
 
-def test_discretisation_through_a_60_s_outage():
+@pytest.mark.parametrize(("calibration", "bound"), [(False, 1e-5), (True, 1e-4)])
+def test_discretisation_through_a_60_s_outage(calibration, bound):
     """Sixty 1 s steps of Phi = E + F h + F^2 h^2/2, Qd to the same order, against Van
     Loan's exact exp([[-F, Qc], [0, F^T]] T) over T = 60 s, for the error model of a cruise
-    at 60 m/s with a 0.5 g turn's specific force: every navigation sigma within 1e-5."""
-    nx = 21
+    at 60 m/s with a 0.5 g turn's specific force and rate and the Gauss-Markov biases: every
+    navigation sigma within 1e-5 (2.8e-6 measured); with the scale factors and misalignments
+    too (prior 3e-4 each), whose third-order paths to the position the series leaves out,
+    within 1e-4 (2.4e-5 measured)."""
+    nx = 39 if calibration else 21
     F = np.empty((nx, nx))
     Qc = np.empty((nx, nx))
     C = np.eye(3)
@@ -121,10 +125,21 @@ def test_discretisation_through_a_60_s_outage():
         gm * 1e3,
         tau,
         tau,
+        np.array([0.0, 0.0, 0.05]),
+        np.array([0.0, 0.0, 9.81]),
+        21 if calibration else -1,
+        27 if calibration else -1,
     )
     P0 = (
         np.diag(
-            [0.3] * 3 + [0.02] * 3 + [3e-4] * 3 + [5e-6] * 3 + [1e-2] * 3 + [2e-6] * 3 + [2e-3] * 3
+            [0.3] * 3
+            + [0.02] * 3
+            + [3e-4] * 3
+            + [5e-6] * 3
+            + [1e-2] * 3
+            + [2e-6] * 3
+            + [2e-3] * 3
+            + [3e-4] * (18 if calibration else 0)
         )
         ** 2
     )
@@ -146,7 +161,29 @@ def test_discretisation_through_a_60_s_outage():
     sigma = np.sqrt(np.diag(P)[:9])
     sigma_exact = np.sqrt(np.diag(P_exact)[:9])
     assert sigma_exact[0] > 10 * 0.3  # the outage has grown the position error
-    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < 1e-5  # 2.8e-6 measured
+    assert np.max(np.abs(sigma / sigma_exact - 1.0)) < bound
+
+
+def test_a_scale_factor_or_misalignment_acts_as_a_bias_times_the_rate():
+    """A scale-factor error s_j of axis j shifts the increment as a bias s_j y_j would, a
+    misalignment M[i, j] as a bias of axis i of M[i, j] y_j (sensors.error_model): their
+    columns of F are the bias columns times the interval's mean rate or specific force."""
+    nx = 33
+    F = np.empty((nx, nx))
+    Qc = np.empty((nx, nx))
+    C = np.array([[0.8, -0.6, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 1.0]])
+    wb = np.array([0.01, -0.02, 0.05])
+    fb = np.array([0.3, 4.9, 9.5])
+    noise = np.zeros((4, 3))
+    absent = -np.ones(3)
+    args = (math.radians(55.7), 1000.0, 10.0, 60.0, 1.0, C, C @ fb, 9.81, noise, absent)
+    _system(F, Qc, *args, absent, np.ones(3), np.ones(3), wb, fb, 15, 21)
+    for j in range(3):
+        np.testing.assert_allclose(F[:, 15 + j], F[:, 9 + j] * wb[j], rtol=1e-15)
+        np.testing.assert_allclose(F[:, 18 + j], F[:, 12 + j] * fb[j], rtol=1e-15)
+    for p, (i, j) in enumerate(MISALIGNED):
+        np.testing.assert_allclose(F[:, 21 + p], F[:, 9 + i] * wb[j], rtol=1e-15)
+        np.testing.assert_allclose(F[:, 27 + p], F[:, 12 + i] * fb[j], rtol=1e-15)
 
 
 def test_settings_are_recorded_and_checked():

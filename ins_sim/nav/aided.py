@@ -16,7 +16,7 @@ import pandas as pd
 from numba import njit
 from scipy.stats import chi2
 
-from ins_sim.constants import DEG_RAD, HOUR_S, IMU_RATE_HZ, SQRT_HOUR_S
+from ins_sim.constants import DEG_RAD, HOUR_S, IMU_RATE_HZ, PPM, SQRT_HOUR_S
 from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks
 from ins_sim.files.tables import NAV_COLUMNS
@@ -36,6 +36,7 @@ from ins_sim.nav.filter_kernel import (
     KIND_LEVEL,
     KIND_ZERO_RATE,
     KIND_ZUPT,
+    MISALIGNED,
     _mm,
     _mmt,
     filter_kernel,
@@ -204,6 +205,73 @@ def _noise_model(errors):
     return noise, gm_g, gm_a, tau_g, tau_a, prior
 
 
+def _calibration_priors(errors):
+    """Prior variances of the scale-factor errors (6,: gyro z1-z3, accelerometer;
+    dimensionless) and of the misalignments (12,: gyro then accelerometer, MISALIGNED's
+    elements; rad^2): the settings' magnitudes, as data sheets give them (sensors.presets),
+    taken as one sigma of a random constant (docs/filter.md, "Process noise")."""
+    scale = np.concatenate(
+        [np.asarray(errors.gyro_scale_factor_ppm), np.asarray(errors.accel_scale_factor_ppm)]
+    )
+    rows, cols = np.array(MISALIGNED).T
+    mis = np.concatenate(
+        [
+            np.asarray(errors.gyro_misalignment_rad)[rows, cols],
+            np.asarray(errors.accel_misalignment_rad)[rows, cols],
+        ]
+    )
+    return (scale * PPM) ** 2, mis**2
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Where the optional states sit (docs/filter.md, "State"): after the 15 of every filter,
+    the gyro and accelerometer Gauss-Markov biases, the scale-factor errors, the
+    misalignments, then the altimeter's bias; -1 for a block the model does not have."""
+
+    nx: int
+    i_gg: int
+    i_ga: int
+    i_sf: int
+    i_ma: int
+    i_alt: int
+
+    @classmethod
+    def of(cls, errors, aided):
+        """The layout for SensorErrors ``errors`` (a block is carried when any of its
+        settings is nonzero) and a baro mode (``aided``: the altimeter's bias)."""
+        a = np.asarray
+        sizes = {
+            "i_gg": 3 * bool(a(errors.gyro_bias_instability_dph).any()),
+            "i_ga": 3 * bool(a(errors.accel_bias_instability_mps2).any()),
+            "i_sf": 6
+            * bool(a(errors.gyro_scale_factor_ppm).any() or a(errors.accel_scale_factor_ppm).any()),
+            "i_ma": 12
+            * bool(a(errors.gyro_misalignment_rad).any() or a(errors.accel_misalignment_rad).any()),
+            "i_alt": int(aided),
+        }
+        index = {}
+        nx = 15
+        for name, size in sizes.items():
+            index[name] = nx if size else -1
+            nx += size
+        return cls(nx=nx, **index)
+
+    def calibration_columns(self):
+        """(column of filter-NAME.csv, state index, scale from SI) of the scale-factor
+        (ppm) and misalignment (rad) states."""
+        out = []
+        if self.i_sf >= 0:
+            for k, sensor in enumerate(("gyro", "gyro", "gyro", "accel", "accel", "accel")):
+                out.append((f"{sensor}_scale_factor_z{k % 3 + 1}_ppm", self.i_sf + k, 1.0 / PPM))
+        if self.i_ma >= 0:
+            for k in range(12):
+                sensor = "gyro" if k < 6 else "accel"
+                i, j = MISALIGNED[k % 6]
+                out.append((f"{sensor}_misalignment_z{i + 1}z{j + 1}_rad", self.i_ma + k, 1.0))
+        return out
+
+
 def _fix_arrays(fixes, gnss, t_first_s, where):
     """Validity times, positions (rad, m), velocities (NaN: none) and sigmas of the fixes
     valid after t_first_s."""
@@ -273,13 +341,14 @@ def _sigma_frame(t_s, P9, L):
     )
 
 
-def _bias_frame(t_s, bias, P, i_gg, i_ga, i_alt):
+def _bias_frame(t_s, bias, P, layout):
     """Bias estimates (constant plus Gauss-Markov part) and sigmas in SensorErrors' units,
+    the scale-factor (ppm) and misalignment (rad) estimates where the filter carries them,
     then the altimeter's bias (m) in the baro modes."""
     out = {"t_s": t_s}
     for sensor, base, gm, unit, scale in (
-        ("gyro", 9, i_gg, "dph", HOUR_S / DEG_RAD),
-        ("accel", 12, i_ga, "mps2", 1.0),
+        ("gyro", 9, layout.i_gg, "dph", HOUR_S / DEG_RAD),
+        ("accel", 12, layout.i_ga, "mps2", 1.0),
     ):
         for k in range(3):
             value = bias[:, base - 9 + k].copy()
@@ -289,9 +358,12 @@ def _bias_frame(t_s, bias, P, i_gg, i_ga, i_alt):
                 var += P[:, gm + k, gm + k] + 2.0 * P[:, base + k, gm + k]
             out[f"{sensor}_bias_z{k + 1}_{unit}"] = value * scale
             out[f"sigma_{sensor}_bias_z{k + 1}_{unit}"] = np.sqrt(np.maximum(var, 0.0)) * scale
-    if i_alt >= 0:
-        out["altimeter_bias_m"] = bias[:, i_alt - 9]
-        out["sigma_altimeter_bias_m"] = np.sqrt(np.maximum(P[:, i_alt, i_alt], 0.0))
+    for column, index, scale in layout.calibration_columns():
+        out[column] = bias[:, index - 9] * scale
+        out[f"sigma_{column}"] = np.sqrt(np.maximum(P[:, index, index], 0.0)) * scale
+    if layout.i_alt >= 0:
+        out["altimeter_bias_m"] = bias[:, layout.i_alt - 9]
+        out["sigma_altimeter_bias_m"] = np.sqrt(np.maximum(P[:, layout.i_alt, layout.i_alt], 0.0))
     return pd.DataFrame(out)
 
 
@@ -461,19 +533,22 @@ def navigate_aided(
     f_mps2 = np.asarray(log.f_mps2, dtype=float)
     t_all = np.asarray(log.t_s, dtype=float)
     noise, gm_g, gm_a, tau_g, tau_a, prior = _noise_model(settings.errors)
-    has_gg, has_ga = bool(gm_g.any()), bool(gm_a.any())
-    nx = 15 + 3 * has_gg + 3 * has_ga + int(config.aided)
-    i_gg = 15 if has_gg else -1
-    i_ga = (18 if has_gg else 15) if has_ga else -1
-    i_alt = nx - 1 if config.aided else -1
+    scale_prior, misalignment_prior = _calibration_priors(settings.errors)
+    layout = StateLayout.of(settings.errors, config.aided)
+    nx = layout.nx
+    i_gg, i_ga, i_sf, i_ma, i_alt = layout.i_gg, layout.i_ga, layout.i_sf, layout.i_ma, layout.i_alt
     P = np.zeros((nx, nx))
     if config.aided:
         P[i_alt, i_alt] = config.altimeter.bias_m**2
     P[9:15, 9:15] = np.diag(prior)
-    if has_gg:
+    if i_gg >= 0:
         P[i_gg : i_gg + 3, i_gg : i_gg + 3] = np.diag(gm_g**2)
-    if has_ga:
+    if i_ga >= 0:
         P[i_ga : i_ga + 3, i_ga : i_ga + 3] = np.diag(gm_a**2)
+    if i_sf >= 0:
+        P[i_sf : i_sf + 6, i_sf : i_sf + 6] = np.diag(scale_prior)
+    if i_ma >= 0:
+        P[i_ma : i_ma + 12, i_ma : i_ma + 12] = np.diag(misalignment_prior)
     if config.init == Init.TRUTH:
         if truth is None:
             raise InputError(
@@ -558,10 +633,12 @@ def navigate_aided(
         CONING if increments == "integrating" else 0.0,
         P,
         noise,
-        gm_g if has_gg else -np.ones(3),
-        gm_a if has_ga else -np.ones(3),
+        gm_g if i_gg >= 0 else -np.ones(3),
+        gm_a if i_ga >= 0 else -np.ones(3),
         tau_g,
         tau_a,
+        i_sf,
+        i_ma,
         grid_n,
         forced,
         fix_t,
@@ -609,7 +686,7 @@ def navigate_aided(
     sigma = _sigma_frame(t_grid, P_grid[:, :9, :9], grid_L[:m])
     # in the alignment the estimate is not yet fed back: the bias is the one in effect less
     # the pending error estimate (_feedback's bias -= x)
-    biases = _bias_frame(t_grid, grid_bias[:m] - grid_xr[:m, 9:], P_grid, i_gg, i_ga, i_alt)
+    biases = _bias_frame(t_grid, grid_bias[:m] - grid_xr[:m, 9:], P_grid, layout)
     updates = pd.DataFrame(
         {
             "t_s": upd_t[:u],

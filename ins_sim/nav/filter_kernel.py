@@ -8,7 +8,10 @@ Error state (indices of docs/filter.md, "State"), each error estimate minus trut
 phi (rad, geographic axes), C_hat = (E - [phi x]) C with C = L^T; 9-11 gyro bias (random
 constant plus rate random walk, rad/s); 12-14 accelerometer bias (m/s^2); then, when the
 sensor model has them, the gyro and the accelerometer first-order Gauss-Markov biases (three
-each). [a x] is the usual cross-product matrix here, not the manual's hat (docs/conventions.md).
+each), the scale-factor errors (gyro z1-z3, then accelerometer; dimensionless) and the
+misalignments (gyro, then accelerometer, the off-diagonal elements M[i, j] in MISALIGNED's
+order; rad), the increments corrected as y = y~ - b - (diag(s) + M) y~ (_corrected). [a x] is
+the usual cross-product matrix here, not the manual's hat (docs/conventions.md).
 """
 
 import numpy as np
@@ -34,6 +37,10 @@ STILL_RATE_RADPS = 8.7e-4
 alignment.MAX_RATE_SPREAD_DPS) ..."""
 STILL_FORCE_MPS2 = 0.05
 """... and the interval's mean horizontal specific force is below this (5 mg)."""
+MISALIGNED = ((0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1))
+"""The misalignment states' elements (i, j) of M, row by row, for each triad."""
+MIS_ROW = np.array([i for i, _ in MISALIGNED], dtype=np.int64)
+MIS_COL = np.array([j for _, j in MISALIGNED], dtype=np.int64)
 
 
 @njit(cache=True)
@@ -48,6 +55,31 @@ def _skew(a0, a1, a2, out, r, c):
     out[r + 2, c] = -a1
     out[r + 2, c + 1] = a0
     out[r + 2, c + 2] = 0.0
+
+
+@njit(cache=True)
+def _corrected(omega, f, i, bias, i_gg, i_ga, i_sf, i_ma, out):
+    """out = the rate (rad/s) and specific force (m/s^2) of sample i, instrument axes, less
+    the estimates: y~ - b - (diag(s) + M) y~, b the constant plus Gauss-Markov bias, s the
+    scale-factor and M the misalignment errors (first order in s and M)."""
+    for k in range(3):
+        bg = bias[k]
+        ba = bias[3 + k]
+        if i_gg >= 0:
+            bg += bias[i_gg - 9 + k]
+        if i_ga >= 0:
+            ba += bias[i_ga - 9 + k]
+        out[k] = omega[i, k] - bg
+        out[3 + k] = f[i, k] - ba
+    if i_sf >= 0:
+        for k in range(3):
+            out[k] -= bias[i_sf - 9 + k] * omega[i, k]
+            out[3 + k] -= bias[i_sf - 6 + k] * f[i, k]
+    if i_ma >= 0:
+        for p in range(6):
+            r, c = MIS_ROW[p], MIS_COL[p]
+            out[r] -= bias[i_ma - 9 + p] * omega[i, c]
+            out[3 + r] -= bias[i_ma - 3 + p] * f[i, c]
 
 
 @njit(cache=True)
@@ -281,14 +313,18 @@ def _propagate(P, Phi, Qd, work):
 
 
 @njit(cache=True)
-def _system(F, Qc, lat, alt, v1, v2, v3, C, fn, g_up, noise, gm_g, gm_a, tau_g, tau_a):
+def _system(
+    F, Qc, lat, alt, v1, v2, v3, C, fn, g_up, noise, gm_g, gm_a, tau_g, tau_a, wb, fb, i_sf, i_ma
+):
     """The continuous error model F and white-noise density Qc (docs/filter.md, "Error
     model") at the interval's mean C (instrument to geographic axes) and specific force fn
     (geographic axes), the state's position and velocity.
 
     noise (4, 3): ARW (rad/s/sqrt(Hz)), VRW (m/s^2/sqrt(Hz)), gyro and accelerometer rate
     random walks; gm_g, gm_a: steady sigma of the Gauss-Markov biases (rad/s, m/s^2) or
-    negative indices when absent; tau: their correlation times."""
+    negative indices when absent; tau: their correlation times. wb, fb: the interval's mean
+    rate (rad/s) and specific force (m/s^2) in instrument axes, which the scale-factor
+    (state i_sf) and misalignment (i_ma) errors multiply; negative indices when absent."""
     F[:, :] = 0.0
     Qc[:, :] = 0.0
     r_east, r_north = radii_m(lat)
@@ -348,6 +384,18 @@ def _system(F, Qc, lat, alt, v1, v2, v3, C, fn, g_up, noise, gm_g, gm_a, tau_g, 
                 F[3 + i, j0 + j] = -C[i, j]
             F[j0 + i, j0 + i] = -1.0 / tau_a[i]
             Qc[j0 + i, j0 + i] = 2.0 * gm_a[i] ** 2 / tau_a[i]
+    # the error of the corrected increment is -(db + diag(ds) y + dM y): phi' += C diag(w) ds_g
+    # + C dM_g w, dv' -= C diag(f) ds_a + C dM_a f
+    if i_sf >= 0:
+        for i in range(3):
+            for j in range(3):
+                F[6 + i, i_sf + j] = C[i, j] * wb[j]
+                F[3 + i, i_sf + 3 + j] = -C[i, j] * fb[j]
+    if i_ma >= 0:
+        for i in range(3):
+            for p in range(6):
+                F[6 + i, i_ma + p] = C[i, MIS_ROW[p]] * wb[MIS_COL[p]]
+                F[3 + i, i_ma + 6 + p] = -C[i, MIS_ROW[p]] * fb[MIS_COL[p]]
 
 
 @njit(cache=True)
@@ -367,6 +415,8 @@ def filter_kernel(
     gm_a,
     tau_g,
     tau_a,
+    i_sf,
+    i_ma,
     grid_n,
     n_align,
     fix_t,
@@ -401,17 +451,18 @@ def filter_kernel(
     updates) written.
 
     state (STEP_STATE,), L0: the start (nav.precise.start_state); P (nx, nx): the start's
-    covariance, advanced in place. Fixes j: validity time fix_t[j] (s), antenna latitude,
-    longitude (rad), height (m) fix_pos[j], velocity fix_vel[j] (NaN: none), one-sigma
-    (horizontal, vertical, velocity) fix_sigma[j]. gates[dof]: the chi^2 gate of an update
-    with dof measurements. Zero-velocity and zero-rate updates at every grid point inside
+    covariance, advanced in place. i_sf, i_ma: the first scale-factor and misalignment states
+    (six and twelve), negative when the model has none. Fixes j: validity time fix_t[j] (s),
+    antenna latitude, longitude (rad), height (m) fix_pos[j], velocity fix_vel[j] (NaN: none),
+    one-sigma (horizontal, vertical, velocity) fix_sigma[j]. gates[dof]: the chi^2 gate of an
+    update with dof measurements. Zero-velocity and zero-rate updates at every grid point inside
     the first n_align samples, zero-velocity ones later where the filter finds the aircraft
-    still (STILL_*). Grid points every grid_n samples and at every update; at each, the
-    index of its sample, the covariance after the update (and, for the smoother, before it
-    and the transition from the point before), the correction applied, the bias estimates
-    (instrument axes, rad/s then m/s^2; then the altimeter's bias, m) and L. With i_alt >= 0
-    the altimeter heights altimeter_m (n,) (sigma alt_sigma_m) update the height at every
-    grid point after the alignment, their constant bias the state i_alt.
+    still (STILL_*). Grid points every grid_n samples and at every update; at each, the index of
+    its sample, the covariance after the update (and, for the smoother, before it and the
+    transition from the point before), the correction applied, the bias estimates (instrument
+    axes, rad/s then m/s^2; then the scale factors, the misalignments and the altimeter's bias,
+    m) and L. With i_alt >= 0 the altimeter heights altimeter_m (n,) (sigma alt_sigma_m) update
+    the height at every grid point after the alignment, their constant bias the state i_alt.
     """
     n = omega_radps.shape[0]
     nx = P.shape[0]
@@ -435,6 +486,10 @@ def filter_kernel(
     C = np.zeros((3, 3))
     fn = np.zeros(3)
     wsum = np.zeros(3)
+    wb = np.zeros(3)
+    fb = np.zeros(3)
+    wc = np.empty(6)  # the corrected rate and specific force of a sample
+    wn = np.empty(6)  # ... and of the next one (the lookahead)
     i_gg = 15 if gm_g[0] >= 0.0 else -1
     i_ga = (18 if i_gg >= 0 else 15) if gm_a[0] >= 0.0 else -1
     u = EARTH_RATE_RADPS
@@ -450,23 +505,14 @@ def filter_kernel(
     prev = np.zeros(6)
     attitude_into(a_z, a_x, L)
     for i in range(n):
-        # bias estimates in the instrument axes
-        bg0, bg1, bg2 = bias[0], bias[1], bias[2]
-        ba0, ba1, ba2 = bias[3], bias[4], bias[5]
-        if i_gg >= 0:
-            bg0 += bias[i_gg - 9]
-            bg1 += bias[i_gg - 8]
-            bg2 += bias[i_gg - 7]
-        if i_ga >= 0:
-            ba0 += bias[i_ga - 9]
-            ba1 += bias[i_ga - 8]
-            ba2 += bias[i_ga - 7]
         # a grid point at sample i: propagate P over the samples since the last one
         fix_here = j_fix < n_fix and fix_t[j_fix] <= t_s[i] + 1e-9
         point = i == 0 or count >= grid_n or fix_here or i == n - 1 or i == n_align
         if point and i > 0:
             for r in range(3):
                 fn[r] = fn[r] / span
+                wb[r] = wsum[r] / span
+                fb[r] = fsum[r] / span
                 for k in range(3):
                     C[r, k] = C[r, k] / count
             _system(
@@ -485,6 +531,10 @@ def filter_kernel(
                 gm_a,
                 tau_g,
                 tau_a,
+                wb,
+                fb,
+                i_sf,
+                i_ma,
             )
             if i <= n_align:
                 # at rest the navigation errors stay: only the biases' own dynamics
@@ -534,7 +584,12 @@ def filter_kernel(
                     Hm[r, 9 + r] = -1.0
                     if i_gg >= 0:
                         Hm[r, i_gg + r] = -1.0
+                    if i_sf >= 0:
+                        Hm[r, i_sf + r] = -wb[r]
                     Rm[r, r] = max(noise[0, r] ** 2 / span, MIN_RATE_NOISE_RADPS**2)
+                if i_ma >= 0:
+                    for p in range(6):
+                        Hm[MIS_ROW[p], i_ma + p] = -wb[MIS_COL[p]]
                 nis, gated = _measure(
                     P,
                     Hm,
@@ -566,7 +621,12 @@ def filter_kernel(
                     Hm[r, 12 + r] = -1.0
                     if i_ga >= 0:
                         Hm[r, i_ga + r] = -1.0
+                    if i_sf >= 0:
+                        Hm[r, i_sf + 3 + r] = -fb[r]
                     Rm[r, r] = max(noise[1, r] ** 2 / span, MIN_FORCE_NOISE_MPS2**2)
+                if i_ma >= 0:
+                    for p in range(6):
+                        Hm[MIS_ROW[p], i_ma + 6 + p] = -fb[MIS_COL[p]]
                 nis, gated = _measure(
                     P,
                     Hm,
@@ -604,9 +664,10 @@ def filter_kernel(
                 k_prev = i - 1 if i > 0 else 0
                 cl = np.cos(state[0])
                 sl = np.sin(state[0])
-                wr0 = omega_radps[k_prev, 0] - bg0 - (L[0, 1] * u * cl + L[0, 2] * u * sl)
-                wr1 = omega_radps[k_prev, 1] - bg1 - (L[1, 1] * u * cl + L[1, 2] * u * sl)
-                wr2 = omega_radps[k_prev, 2] - bg2 - (L[2, 1] * u * cl + L[2, 2] * u * sl)
+                _corrected(omega_radps, f_mps2, k_prev, bias, i_gg, i_ga, i_sf, i_ma, wc)
+                wr0 = wc[0] - (L[0, 1] * u * cl + L[0, 2] * u * sl)
+                wr1 = wc[1] - (L[1, 1] * u * cl + L[1, 2] * u * sl)
+                wr2 = wc[2] - (L[2, 1] * u * cl + L[2, 2] * u * sl)
                 c0 = wr1 * lever_arm[2] - wr2 * lever_arm[1]
                 c1 = wr2 * lever_arm[0] - wr0 * lever_arm[2]
                 c2 = wr0 * lever_arm[1] - wr1 * lever_arm[0]
@@ -745,24 +806,10 @@ def filter_kernel(
         out[i, 8] = gamma
         if i == n - 1:
             break
-        # the bias estimates in effect for this interval (after the updates)
-        bg0, bg1, bg2 = bias[0], bias[1], bias[2]
-        ba0, ba1, ba2 = bias[3], bias[4], bias[5]
-        if i_gg >= 0:
-            bg0 += bias[i_gg - 9]
-            bg1 += bias[i_gg - 8]
-            bg2 += bias[i_gg - 7]
-        if i_ga >= 0:
-            ba0 += bias[i_ga - 9]
-            ba1 += bias[i_ga - 8]
-            ba2 += bias[i_ga - 7]
+        # the estimates in effect for this interval (after the updates)
         h = dt_s[i]
-        w0 = omega_radps[i, 0] - bg0
-        w1 = omega_radps[i, 1] - bg1
-        w2 = omega_radps[i, 2] - bg2
-        f0 = f_mps2[i, 0] - ba0
-        f1 = f_mps2[i, 1] - ba1
-        f2 = f_mps2[i, 2] - ba2
+        _corrected(omega_radps, f_mps2, i, bias, i_gg, i_ga, i_sf, i_ma, wc)
+        w0, w1, w2, f0, f1, f2 = wc[0], wc[1], wc[2], wc[3], wc[4], wc[5]
         for r in range(3):
             fn[r] += (L[0, r] * f0 + L[1, r] * f1 + L[2, r] * f2) * h
             for k in range(3):
@@ -780,12 +827,9 @@ def filter_kernel(
         n1, n2, n3, m1, m2, m3 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if lookahead:
             h_n = dt_s[i + 1]
-            n1 = (omega_radps[i + 1, 0] - bg0) * h_n
-            n2 = (omega_radps[i + 1, 1] - bg1) * h_n
-            n3 = (omega_radps[i + 1, 2] - bg2) * h_n
-            m1 = (f_mps2[i + 1, 0] - ba0) * h_n
-            m2 = (f_mps2[i + 1, 1] - ba1) * h_n
-            m3 = (f_mps2[i + 1, 2] - ba2) * h_n
+            _corrected(omega_radps, f_mps2, i + 1, bias, i_gg, i_ga, i_sf, i_ma, wn)
+            n1, n2, n3 = wn[0] * h_n, wn[1] * h_n, wn[2] * h_n
+            m1, m2, m3 = wn[3] * h_n, wn[4] * h_n, wn[5] * h_n
         for k in range(6):
             prev[k] = state[k]
         precise_step(

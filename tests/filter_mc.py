@@ -4,6 +4,7 @@ realisation k draws the sensor errors (sensors.error_model) and the GNSS fixes
 errors against the truth beside the filter's covariances, at the covariance grid's points."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 from aided_flight import ALT_M, LAT_DEG, LON_DEG, flight
@@ -14,7 +15,7 @@ from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import radii_m
 from ins_sim.nav.start import StartPoint
-from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
+from ins_sim.sensors.error_model import MATRICES, corrupt_log, errors_from_mapping
 
 ERRORS = errors_from_mapping(
     {
@@ -30,7 +31,7 @@ ERRORS = errors_from_mapping(
     "tests",
 )
 """The tactical preset's biases and noises (sensors.presets), without its scale factors and
-misalignments, which the 15-state filter does not carry, and with Gauss-Markov biases."""
+misalignments (drawn_calibration adds them), and with Gauss-Markov biases."""
 CONFIG = NavigatorConfig(method="precise", init="truth", align_s=1.0)
 START = StartPoint(LAT_DEG, LON_DEG, ALT_M)
 
@@ -58,14 +59,33 @@ def errors_of(frame, truth):
     return out
 
 
-def monte_carlo(n_runs, gnss_settings, noise, duration_s, smooth=False, errors=ERRORS):
+CALIBRATION = ("gyro_scale_factor_ppm", "accel_scale_factor_ppm") + MATRICES
+
+
+def drawn_calibration(errors, seed):
+    """``errors`` with each scale factor and misalignment drawn from N(0, setting^2) (the
+    filter's prior, nav.aided._calibration_priors), seeded: a unit of the model's population,
+    where sensors.error_model applies the settings themselves to every run."""
+    rng = np.random.default_rng(seed)
+    drawn = {key: np.asarray(getattr(errors, key)) for key in CALIBRATION}
+    drawn = {key: value * rng.standard_normal(value.shape) for key, value in drawn.items()}
+    return replace(
+        errors, **{k: tuple(map(tuple, v)) if v.ndim == 2 else tuple(v) for k, v in drawn.items()}
+    )
+
+
+def monte_carlo(
+    n_runs, gnss_settings, noise, duration_s, smooth=False, errors=ERRORS, log_errors=None
+):
     """Per run: errors (K, 9) and covariances (K, 9, 9) at the grid points, the GNSS
-    updates' NIS and whitened innovations, and the smoother's errors and covariances."""
+    updates' NIS and whitened innovations, and the smoother's errors and covariances. The
+    filter is told ``errors``; run k's log is corrupted by log_errors(k) (default the
+    same)."""
     log, truth = flight(duration_s)
     settings = FilterSettings(errors, noise, smooth=smooth)
     out = {k: [] for k in ("t", "e", "P", "nis", "white", "es", "Ps", "sigma", "sigma_s")}
     for k in range(n_runs):
-        bad = corrupt_log(log, errors, 1000 + k)
+        bad = corrupt_log(log, errors if log_errors is None else log_errors(k), 1000 + k)
         fixes = simulate(truth, log, gnss_settings, 2000 + k)
         result = navigate_aided(bad, START, CONFIG, fixes, settings, truth=truth)
         t_grid = result.sigma["t_s"].to_numpy()

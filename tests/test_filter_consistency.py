@@ -9,10 +9,19 @@ and consistent. A filter told white GNSS errors while fed Gauss-Markov ones fail
 The issue asks for N >= 200 runs on the JSBSim flight ``turns``; a 240 s synthetic flight with
 N = 100 keeps these tests near half a minute (they are marked slow)."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from aided_flight import flight
-from filter_mc import ERRORS, START, errors_of, monte_carlo, standard_error_of_rms
+from filter_mc import (
+    ERRORS,
+    START,
+    drawn_calibration,
+    errors_of,
+    monte_carlo,
+    standard_error_of_rms,
+)
 
 from ins_sim.analysis.consistency import autocorrelation, averaged_band, nees, share_inside
 from ins_sim.flight.gnss import simulate
@@ -104,6 +113,49 @@ def test_a_mismatched_filter_fails_the_nees_check():
     mc = monte_carlo(n_runs, gnss, NOISE, DURATION_S)
     values = nees(mc["e"][:, 1:, :3], mc["P"][:, 1:, :3, :3]).mean(axis=0)
     assert share_inside(values, averaged_band(n_runs, 3)) < 0.5
+
+
+CALIBRATED = replace(
+    ERRORS,
+    gyro_scale_factor_ppm=(300.0, 300.0, 300.0),
+    accel_scale_factor_ppm=(300.0, 300.0, 300.0),
+    gyro_misalignment_rad=((0.0, 3e-4, 3e-4), (3e-4, 0.0, 3e-4), (3e-4, 3e-4, 0.0)),
+    accel_misalignment_rad=((0.0, 3e-4, 3e-4), (3e-4, 0.0, 3e-4), (3e-4, 3e-4, 0.0)),
+)
+"""ERRORS with the tactical preset's 300 ppm scale factors and 0.3 mrad misalignments."""
+
+
+@pytest.fixture(scope="module")
+def calibrated():
+    """Logs whose scale factors and misalignments are drawn per run from the sigmas the
+    filter is told, navigated by the filter with their 18 states and by one without them."""
+    gnss = GnssSettings(lever_arm_m=ARM_M, latency_s=LATENCY_S, outages=(OUTAGE,))
+
+    def drawn(k):
+        return drawn_calibration(CALIBRATED, 3000 + k)
+
+    told = {"with": CALIBRATED, "without": ERRORS}
+    return {
+        name: monte_carlo(N_CALIBRATED, gnss, NOISE, DURATION_S, errors=e, log_errors=drawn)
+        for name, e in told.items()
+    }
+
+
+N_CALIBRATED = 60
+
+
+@pytest.mark.parametrize("name", list(BLOCKS))
+def test_the_scale_factor_and_misalignment_states_keep_the_filter_consistent(calibrated, name):
+    """With the states, inside the band at >= 90 % of the times; without them, the attitude
+    (the S-turns' 3 deg/s times 300 ppm and 0.3 mrad: 3 deg/h more gyro bias while turning,
+    unmodelled) leaves it."""
+    band = averaged_band(N_CALIBRATED, 3)
+    shares = {
+        k: share_inside(_averaged_nees(mc, BLOCKS[name]), band) for k, mc in calibrated.items()
+    }
+    assert shares["with"] >= 0.9, shares
+    if name == "attitude":
+        assert shares["without"] < 0.5, shares
 
 
 def test_the_altimeter_holds_the_height_through_a_long_outage():

@@ -7,9 +7,9 @@ realization, montecarlo.realization).
 At each time the averaged NEES of N runs (3 degrees of freedom each) lies inside its chi^2
 95 % band (Bar-Shalom et al. 2001, section 5.4) with probability 0.95 for a consistent
 filter; the issue's bar is 90 % of the times. The preset's scale factors and misalignments
-(300 ppm, 0.3 mrad, the same in every run) are left out of the matched model: the filter has
-no states for them (docs/filter.md, "Limits"), and with them in, its attitude is inside at 1 %
-of the times, which the last test records. The attitude's whole-flight share is a strict
+(300 ppm, 0.3 mrad) are left out of the matched model: montecarlo applies the same ones to
+every run, which the averaged NEES's band does not describe (the last test checks the whole
+preset otherwise). The attitude's whole-flight share is a strict
 xfail: from the end of the alignment until the heading has converged from the alignment's
 7.5 deg sigma (about 300 s, past the climb), its averaged NEES runs near 3.9 against the
 band's 3.35, the excess traced to the large initial heading error (docs/filter.md, "Limits");
@@ -89,9 +89,17 @@ def test_the_attitude_nees_inside_its_band_over_the_whole_flight(matched):
     assert shares["nees_attitude"] >= 0.9, json.dumps(shares)
 
 
-def test_the_check_fails_when_the_scale_factors_and_misalignments_are_in(tmp_path):
-    """The whole preset, 300 ppm and 0.3 mrad the filter does not model: inconsistent."""
+def test_the_whole_preset_s_attitude_is_not_overconfident(tmp_path):
+    """The whole preset, with its 300 ppm and 0.3 mrad, which the filter now carries as 18
+    states (docs/filter.md, "State"): montecarlo gives every run the same scale factors and
+    misalignments (sensors.presets fixes them), so the runs are not a draw from the filter's
+    prior and the averaged NEES's band does not apply (a shared error does not average
+    out). What must hold is that the attitude is not overconfident: its averaged NEES above
+    the band at under 10 % of the times (1.3 % measured; 94 % without these states). The
+    synthetic Monte Carlo that draws them per run (tests/test_filter_consistency.py) proves
+    them consistent."""
     _, run_dir = flown("turns")
     errors = errors_from_mapping({"preset": "tactical"}, "test")
-    shares, _ = _consistency(run_dir, tmp_path / "mc", errors, 50)
-    assert shares["nees_attitude"] < 0.5, json.dumps(shares)
+    _, table = _consistency(run_dir, tmp_path / "mc", errors, 50)
+    above = float((table["nees_attitude"] > table["nees_high"]).mean())
+    assert above < 0.1, above

@@ -126,6 +126,7 @@ def test_the_receiver_of_a_recorded_gnss_name(tmp_path, make_run, run_cli):
     assert status == 0, err
     page = (tmp_path / "out" / "outage.md").read_text()
     assert "run.json gnss.rx" in page and "white 1.5 m horizontal and 2.5 m" in page
-    assert "seed 3" in page and "scale factors and misalignments are not among" in page
+    assert "seed 3" in page
+    assert "scale factors and misalignments are among the filter's states" in page
     table = np.genfromtxt(tmp_path / "out" / "outage.csv", delimiter=",", names=True, dtype=None)
     assert list(table["outages"]) == [1, 1, 1, 3]

@@ -241,7 +241,7 @@ def _markdown(table, run_dir, inp, errors, model_source, receiver, seed, gnss):
     n_all = int(table["outages"].iloc[-1])
     phases = ", ".join(f"{p:g}" for p in PHASES_S)
     source = f"run.json gnss.{gnss}" if gnss else "the receiver defaults of the gnss command"
-    unmodelled = any(
+    calibrated = any(
         np.any(np.asarray(getattr(errors, key)))
         for key in (
             "gyro_scale_factor_ppm",
@@ -251,10 +251,10 @@ def _markdown(table, run_dir, inp, errors, model_source, receiver, seed, gnss):
         )
     )
     model = (
-        "its scale factors and misalignments are not among the filter's states: the filter is "
-        "matched to the rest only"
-        if unmodelled
-        else "it has no scale factors or misalignments, which the filter does not carry"
+        "its scale factors and misalignments are among the filter's states, each a random "
+        "constant whose sigma is the setting's magnitude"
+        if calibrated
+        else "it has no scale factors or misalignments"
     )
     return f"""# Study: drift through GNSS outages
 

@@ -1,8 +1,9 @@
 """The aided navigator's speed (issue 19): nav.aided.navigate_aided on one hour of 100 Hz
-data with 1 Hz GNSS fixes and the largest state (21: both Gauss-Markov bias triads), with and
-without the smoother, as a ratio to the precise navigator's kernel on the same log (targets:
-the filter <= 1.5 s on one core, the smoother adding no more than the filter's time). The
-runs alternate, so that a change in the machine's load touches all alike. Prints medians."""
+data with 1 Hz GNSS fixes and the largest state (39: both Gauss-Markov bias triads, the
+tactical preset's scale factors and misalignments), with and without the smoother, as a ratio
+to the precise navigator's kernel on the same log (targets: the filter <= 1.5 s on one core,
+the smoother adding no more than the filter's time). The runs alternate, so that a change in
+the machine's load touches all alike. Prints medians."""
 
 import statistics
 import time

@@ -1,6 +1,6 @@
 """``navigate --gnss`` end to end (issue 19: target <= 2 x ``navigate`` on the same log): the
 command on one hour of 100 Hz data after the alignment with 1 Hz GNSS fixes and the largest
-state (bench_filter.inputs: tactical errors with both Gauss-Markov bias triads, recorded in
+state (bench_filter.inputs: the tactical preset with both Gauss-Markov bias triads, recorded in
 run.json so that the filter is the matched one), against plain ``navigate --method precise``
 (the aided navigator's strapdown method, the floor) and ``navigate`` (the manual method) on
 the same log, each a process of its own (read, align, navigate, write nav.csv; the aided one

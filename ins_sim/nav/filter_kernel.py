@@ -84,26 +84,37 @@ def _corrected(omega, f, i, bias, i_gg, i_ga, i_sf, i_ma, out):
 
 @njit(cache=True)
 def _mm(a, b, out):
-    """out = a b for 2-D arrays (out distinct from a and b)."""
+    """out = a b for 2-D arrays (out distinct from a and b). The zeros of a are skipped: the
+    error model's F and Phi are zero or the identity outside the navigation rows. The sums
+    run over k in increasing order, as the dense product's."""
     n, m = a.shape
     p = b.shape[1]
     for i in range(n):
         for j in range(p):
-            s = 0.0
-            for k in range(m):
-                s += a[i, k] * b[k, j]
-            out[i, j] = s
+            out[i, j] = 0.0
+        for k in range(m):
+            x = a[i, k]
+            if x != 0.0:
+                for j in range(p):
+                    out[i, j] += x * b[k, j]
 
 
 @njit(cache=True)
 def _mmt(a, b, out):
-    """out = a b^T."""
+    """out = a b^T, over the nonzeros of each row of b (sums in increasing k, as _mm)."""
     n, m = a.shape
     p = b.shape[0]
-    for i in range(n):
-        for j in range(p):
+    nonzero = np.empty(m, dtype=np.int64)
+    for j in range(p):
+        count = 0
+        for k in range(m):
+            if b[j, k] != 0.0:
+                nonzero[count] = k
+                count += 1
+        for i in range(n):
             s = 0.0
-            for k in range(m):
+            for q in range(count):
+                k = nonzero[q]
                 s += a[i, k] * b[j, k]
             out[i, j] = s
 

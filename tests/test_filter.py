@@ -6,6 +6,7 @@ bad settings against their one-line errors."""
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -91,6 +92,30 @@ def test_the_gate_rejects_the_injected_outliers():
     start_s = result.navigation.frame["t_s"].iloc[0]
     expected = {t for t in tags[injected] if t > start_s}  # fixes up to the start are unused
     assert gated == expected
+
+
+def test_the_turns_reveal_the_gyro_scale_factor():
+    """A 3000 ppm scale factor of the vertical gyro (prior sigma 3000 ppm, the others none):
+    the S-turns' 3 deg/s make it a heading drift of 32 deg/h while turning, which the fixes'
+    velocity sees; after 600 s the estimate lies within 3 sigma of the value the log holds
+    and its sigma has shrunk below a fifth of the prior, the other axes untouched."""
+    true_ppm = 3000.0
+    errors = replace(ERRORS, gyro_scale_factor_ppm=(0.0, 0.0, true_ppm))
+    log, truth = flight(600.0)
+    result = navigate_aided(
+        corrupt_log(log, errors, 8),
+        START,
+        CONFIG,
+        simulate(truth, log, GnssSettings(), 9),
+        FilterSettings(errors, NOISE),
+        truth=truth,
+    )
+    last = result.biases.iloc[-1]
+    estimate, sigma = last["gyro_scale_factor_z3_ppm"], last["sigma_gyro_scale_factor_z3_ppm"]
+    assert abs(estimate - true_ppm) < 3.0 * sigma, (estimate, sigma)
+    assert sigma < true_ppm / 5.0, sigma
+    for column in ("gyro_scale_factor_z1_ppm", "accel_scale_factor_z3_ppm"):
+        assert last[column] == 0.0 and last["sigma_" + column] == 0.0
 
 
 @pytest.mark.parametrize(("calibration", "bound"), [(False, 1e-5), (True, 1e-4)])

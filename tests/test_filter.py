@@ -14,13 +14,14 @@ import pytest
 from aided_flight import flight
 from filter_mc import CONFIG, ERRORS, START
 from scipy.linalg import expm
+from scipy.spatial.transform import Rotation
 from synth import EARTH_RATE_RADPS, helmert_g, stationary
 
 from ins_sim.exceptions import InputError
 from ins_sim.flight.gnss import simulate
 from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
 from ins_sim.nav.config import NavigatorConfig
-from ins_sim.nav.filter_kernel import MISALIGNED, _system, _transition
+from ins_sim.nav.filter_kernel import MISALIGNED, _levelling_mix, _system, _transition
 from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 from ins_sim.sensors.gnss import GnssSettings
@@ -187,6 +188,30 @@ def test_discretisation_through_a_60_s_outage(calibration, bound):
     sigma_exact = np.sqrt(np.diag(P_exact)[:9])
     assert sigma_exact[0] > 10 * 0.3  # the outage has grown the position error
     assert np.max(np.abs(sigma / sigma_exact - 1.0)) < bound
+
+
+def test_the_levelling_mix_is_the_covariance_of_the_rotation_s_second_order_term():
+    """The alignment's levelling sees the up axis's displacement under the attitude error's
+    rotation, which for a rotation vector phi is phi x e_up only to first order: with a
+    heading error of 7.5 deg and tilts of 3.4', drawn from P, the tilts implied by the exact
+    displacement (scipy's rotations) differ from phi's own by a residual whose covariance is
+    what _levelling_mix adds, within 2 % (0.6 % found with 2 million draws)."""
+    P = np.zeros((9, 9))
+    sigma = np.array([1e-3, 0.8e-3, 0.131])
+    corr = np.array([[1.0, 0.3, 0.2], [0.3, 1.0, -0.1], [0.2, -0.1, 1.0]])
+    P[6:9, 6:9] = corr * np.outer(sigma, sigma)
+    added = P.copy()
+    _levelling_mix(added)
+    added -= P
+    phi = np.random.default_rng(5).multivariate_normal(np.zeros(3), P[6:9, 6:9], 400_000)
+    up = Rotation.from_rotvec(phi).apply([0.0, 0.0, 1.0])
+    # phi x e_up = (phi_N, -phi_E, 0): the tilts (a, b) of a displacement d are (-d_N, d_E)
+    residual = np.stack([-up[:, 1], up[:, 0]], -1) - phi[:, :2]
+    # the second moment, the mean square error the filter's covariance stands for (the
+    # residual's mean, (1/2) R90 P_hc, is not zero)
+    second = residual.T @ residual / len(residual)
+    np.testing.assert_allclose(second, added[6:8, 6:8], rtol=0.02, atol=1e-14)
+    assert not added[8].any() and not added[:6].any()
 
 
 def test_a_scale_factor_or_misalignment_acts_as_a_bias_times_the_rate():

@@ -279,7 +279,7 @@ def test_the_flight_from_the_alignment_position_and_velocity_nees_in_band(flight
 @pytest.mark.xfail(
     strict=True,
     reason="the heading's convergence from the fine alignment's 7.5 deg sigma in the run-up: "
-    "the attitude NEES peaks at 4.6 against the band's 3.65 (docs/filter.md, 'Limits')",
+    "the attitude NEES peaks at 4.4 against the band's 3.65 (docs/filter.md, 'Limits')",
 )
 def test_the_flight_from_the_alignment_attitude_nees_in_band(flight_mc):
     values = _averaged_nees(flight_mc, "attitude")

@@ -276,6 +276,27 @@ def _reset_covariance(P, x, work):
 
 
 @njit(cache=True)
+def _levelling_mix(P):
+    """Add to the tilts' covariance the levelling updates' second-order error: the rotation
+    vector's heading part c turns the up axis's displacement (b, -a) of the tilts (a, b) by
+    c/2, (b, -a) + (c/2)(a, b), which the linear model leaves out; the tilts the alignment
+    found are off by (c/2) R90 (a, b), R90 (x, y) = (-y, x), the same through the whole
+    alignment (c and the tilts do not change at rest), and a linear filter cannot learn it.
+    Its second moment for Gaussian errors (Isserlis' theorem) is added, the mean square error
+    the covariance stands for: (1/4) R90 (P_cc P_hh + 2 P_hc P_ch) R90^T (docs/filter.md,
+    "Fine alignment")."""
+    pcc = P[8, 8]
+    m00 = 0.25 * (pcc * P[6, 6] + 2.0 * P[6, 8] * P[6, 8])
+    m01 = 0.25 * (pcc * P[6, 7] + 2.0 * P[6, 8] * P[7, 8])
+    m11 = 0.25 * (pcc * P[7, 7] + 2.0 * P[7, 8] * P[7, 8])
+    # R90 M R90^T = [[m11, -m01], [-m01, m00]]
+    P[6, 6] += m11
+    P[7, 7] += m00
+    P[6, 7] -= m01
+    P[7, 6] -= m01
+
+
+@njit(cache=True)
 def _measure(P, H, R, y, gate, xhat, dx, work, white):
     """An update with innovation y - H xhat (_update); its estimate is added to xhat."""
     nx = P.shape[0]
@@ -788,6 +809,8 @@ def filter_kernel(
                 upd_dof[n_upd] = 3
                 upd_gated[n_upd] = gated
                 n_upd += 1
+            if i == n_align and n_align > 0:
+                _levelling_mix(P)
             # the estimate fed back after the point's updates (after the alignment's end)
             if feedback_on:
                 _reset_covariance(P, xhat, work)

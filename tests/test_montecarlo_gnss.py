@@ -140,6 +140,29 @@ def test_a_filter_told_a_ten_times_better_receiver_is_outside_its_bands(
     assert f"averaged nees position [{table['nees_low'][0]:.3f}" in capsys.readouterr().out
 
 
+def test_settings_the_same_in_every_run_are_named(matched, gnss_run, tmp_path, capsys):
+    """The preset's scale factors and misalignments are settings every realization applies
+    as they are: summary.json and the printed lines name them; without them, nothing."""
+    fixed = tables.read_json(matched / "summary.json")["consistency"]["same_in_every_run"]
+    assert fixed == [
+        "gyro_scale_factor_ppm",
+        "gyro_misalignment_rad",
+        "accel_scale_factor_ppm",
+        "accel_misalignment_rad",
+    ]
+    zero = ["--gyro-scale-factor-ppm", "0,0,0", "--accel-scale-factor-ppm", "0,0,0"]
+    zero += ["--gyro-misalignment-rad", ",".join(["0"] * 9)]
+    zero += ["--accel-misalignment-rad", ",".join(["0"] * 9)]
+    out = tmp_path / "random"
+    assert _montecarlo(gnss_run, out, "--gnss-settings", "gnss", "--workers", "1", *zero) == 0
+    printed = capsys.readouterr().out
+    assert tables.read_json(out / "summary.json")["consistency"]["same_in_every_run"] == []
+    assert "the same in every run" not in printed
+    assert _montecarlo(gnss_run, tmp_path / "fixed", "--gnss-settings", "gnss") == 0
+    note = [line for line in capsys.readouterr().out.splitlines() if "every run" in line]
+    assert note and note[0].startswith("note: gyro_scale_factor_ppm, gyro_misalignment_rad"), note
+
+
 @pytest.mark.parametrize(
     ("flags", "message"),
     [

@@ -19,6 +19,17 @@ from ins_sim.analysis.consistency import PROBABILITY, averaged_band, share_insid
 from ins_sim.montecarlo.realization import CONSISTENCY
 
 NEES = ("nees_position", "nees_velocity", "nees_attitude")
+FIXED = (
+    "gyro_bias_dph",
+    "gyro_scale_factor_ppm",
+    "gyro_misalignment_rad",
+    "accel_bias_mps2",
+    "accel_scale_factor_ppm",
+    "accel_misalignment_rad",
+)
+"""The settings every realization applies as they are (sensors.error_model), which the
+filter takes as one sigma of a random constant (nav.aided): with any of them, the runs share
+an error and the averaged NEES is not the chi^2 test (docs/filter.md)."""
 DECIMALS = 4
 """Digits after the point of the NEES and NIS columns."""
 
@@ -65,13 +76,15 @@ def shares(frame):
     return out
 
 
-def summary_of(frame, n_runs):
-    """summary.json's consistency entry."""
+def summary_of(frame, n_runs, errors):
+    """summary.json's consistency entry; ``errors`` the SensorErrors of the realizations,
+    whose nonzero FIXED settings it names."""
     return {
         "probability": PROBABILITY,
         "runs": n_runs,
         "nees_band": [float(frame["nees_low"].iloc[0]), float(frame["nees_high"].iloc[0])],
         "share_inside": shares(frame),
+        "same_in_every_run": [key for key in FIXED if np.any(getattr(errors, key))],
     }
 
 
@@ -87,4 +100,11 @@ def lines(entry):
         band = f" [{low:.3f}, {high:.3f}]" if name in NEES else ""
         shown = "no update" if share is None else f"{100 * share:.1f} %"
         out.append(f"  averaged {name.replace('_', ' ')}{band}: {shown}")
+    if entry["same_in_every_run"]:
+        out.append(
+            f"note: {', '.join(entry['same_in_every_run'])} are the same in every run (settings, "
+            "not draws), which the filter takes as one sigma each: the runs share their error, "
+            "so the NEES shares are not the chi^2 test (docs/filter.md, 'Consistency and its "
+            "tests')"
+        )
     return out

@@ -91,7 +91,8 @@ def format_table(values, decimals, signed=None, sep="\t"):
     '+' before non-negative values ('%+.Nf'). Signs follow printf: a negative value that rounds
     to zero prints '-0.000'.
     """
-    values = np.ascontiguousarray(values, dtype=np.float64)
+    values = np.ascontiguousarray(values, dtype=np.float64).view()
+    values.flags.writeable = False  # one compiled signature for read-only and writable tables
     decimals = np.asarray(decimals, dtype=np.int64)
     signed = (
         np.zeros(values.shape[1], dtype=np.bool_)

@@ -3,8 +3,9 @@
 L maps geographic (East, North, Up) to instrument coordinates, l_z = L l_x (manual eq. 2.2).
 Angles in radians: psi true heading counted toward West, theta pitch nose up, gamma roll
 right wing down; the rotation sequence is psi about x3, theta about the new x1, gamma about
-z2. The scalar functions are numba-compiled for the navigator's kernel; the plural ones
-apply them to (n,) angle arrays and (n, 3, 3) matrix stacks.
+z2. The scalar functions are numba-compiled for the navigator's kernel, which inlines them
+(``inline="always"``: no compilation of their own; docs/conventions.md, "Compiled kernels and
+speed"); the plural ones apply them to (n,) angle arrays and (n, 3, 3) matrix stacks.
 """
 
 import math
@@ -17,7 +18,7 @@ SERIES_ANGLE_RAD = 1e-3
 the truncation error a^6/5040 is then under 1e-21, while 1 - cos(a) would lose digits."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def matrix_into(psi_rad, theta_rad, gamma_rad, out):
     """Write L(psi, theta, gamma) of eq. 2.2 into the (3, 3) array ``out``."""
     sp, cp = np.sin(psi_rad), np.cos(psi_rad)
@@ -34,7 +35,7 @@ def matrix_into(psi_rad, theta_rad, gamma_rad, out):
     out[2, 2] = ct * cg
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def angles_of(L):
     """(psi, theta, gamma) in rad of an attitude matrix (eq. 2.3 with atan2).
 
@@ -47,7 +48,7 @@ def angles_of(L):
     return psi, theta, gamma
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rotation_exp_into(wx, wy, wz, dt_s, out):
     """Write exp(hat(w) dt) into ``out`` for a rate (wx, wy, wz) in rad/s held over dt_s (eq. 3.12).
 
@@ -74,7 +75,7 @@ def rotation_exp_into(wx, wy, wz, dt_s, out):
     out[2, 1] = -s * px + k * py * pz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def matmul_into(a, b, out):
     """Write the product of the (3, 3) arrays a b into ``out`` (not a or b)."""
     for i in range(3):
@@ -82,7 +83,7 @@ def matmul_into(a, b, out):
             out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def copy_into(a, out):
     """Write the (3, 3) array ``a`` into ``out``: element by element, which numba compiles in a
     fraction of the time of a slice assignment ``out[:, :] = a``."""

@@ -3,7 +3,9 @@ distances on the ellipsoid (docs/algorithms.md, "The Earth model").
 
 Latitudes are geodetic (rad), heights ellipsoidal (m); vectors are in geographic axes
 (East, North, Up). The scalar functions are compiled by numba so that the navigator's kernel
-calls them directly; called from Python they take floats or numpy arrays alike.
+calls them directly, inlined (``inline="always"``: no compilation of their own;
+docs/conventions.md, "Compiled kernels and speed"); called from Python they take floats or
+numpy arrays alike.
 """
 
 import numpy as np
@@ -14,7 +16,7 @@ from ins_sim.nav.attitude import wrap_deg
 from ins_sim.nav.config import Gravity
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def radii_m(lat_rad):
     """Radii of curvature (R_E, R_N) in metres (manual eq. 3.7).
 
@@ -26,7 +28,7 @@ def radii_m(lat_rad):
     return r_east_m, r_north_m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_manual_mps2(lat_rad, alt_m):
     """Magnitude of normal gravity, m/s^2: Helmert's formula of the manual (eq. 2.1).
 
@@ -44,7 +46,7 @@ def gravity_manual_mps2(lat_rad, alt_m):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_somigliana_mps2(lat_rad, alt_m):
     """Magnitude of WGS-84 normal gravity, m/s^2, along -x3.
 
@@ -61,7 +63,7 @@ def gravity_somigliana_mps2(lat_rad, alt_m):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravitation_jsbsim_mps2(r_x_m, r_y_m, r_z_m):
     """J2 gravitation of JSBSim's Earth (FGInertia; docs/algorithms.md), m/s^2, at the point r.
 
@@ -77,7 +79,7 @@ def gravitation_jsbsim_mps2(r_x_m, r_y_m, r_z_m):
     return equatorial * r_x_m, equatorial * r_y_m, -gm_r3 * (1.0 + k * (3.0 - 5.0 * s2)) * r_z_m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_jsbsim_enu_mps2(lat_rad, alt_m):
     """Gravity vector of JSBSim's Earth in geographic axes, m/s^2: (east, north, up).
 
@@ -99,7 +101,7 @@ def gravity_jsbsim_enu_mps2(lat_rad, alt_m):
     return 0.0 * g_up, g_north, g_up
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_enu_mps2(model, lat_rad, alt_m):
     """Gravity vector (east, north, up) in m/s^2 of the model ``model``, a member of
     nav.config.Gravity or its integer: MANUAL (eq. 2.1), SOMIGLIANA, JSBSIM (JSBSim's). The
@@ -129,12 +131,13 @@ def _gravity_rows(model, lat_rad, alt_m, out):
 def radii_of_m(lat_rad):
     """radii_m (R_E, R_N) of a float or, element by element, of an array of latitudes (rad):
     a compiled loop over the scalar function, which numba compiles in a fraction of the time
-    of radii_m's array signature, with the same numbers."""
+    of radii_m's array signature, with the same numbers; a float goes through the same loop,
+    so that the scalar function is not compiled on its own as well."""
     lat = np.asarray(lat_rad, dtype=np.float64)
-    if lat.ndim == 0:
-        return radii_m(float(lat))
     out = np.empty((2,) + lat.shape)
     _radii_rows(np.ascontiguousarray(lat).reshape(-1), out.reshape(2, -1))
+    if lat.ndim == 0:
+        return float(out[0]), float(out[1])
     return out[0], out[1]
 
 

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from ins_sim.constants import EARTH_RATE_RADPS
-from ins_sim.nav.attitude import angles_of, matmul_into, rotation_exp_into
+from ins_sim.nav.attitude import angles_of, copy_into, matmul_into, rotation_exp_into
 from ins_sim.nav.earth import gravity_enu_mps2, radii_m
 
 INCREMENTS = ("integrating", "exact")
@@ -39,7 +39,7 @@ vector's second-order term (1/2) integral of alpha x omega over the interval, fo
 linear in time (Bortz's equation; Savage 1998, Part 1)."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cross(a1, a2, a3, b1, b2, b3):
     return a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
 
@@ -68,7 +68,7 @@ def start_state(lat0_rad, lon0_rad, alt0_m, v0_enu_mps, before):
     return state
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def attitude_into(a_z, a_x, L):
     """L = A_z A_x^T (eq. 3.5's product), written into L."""
     for r in range(3):
@@ -192,10 +192,10 @@ def precise_step(
     lon += 0.5 * (v1_p + v1) * h / ((r_east + alt_mid) * cos_lat)
     rotation_exp_into(phi1, phi2, phi3, 1.0, rot)
     matmul_into(rot, a_z, tmp)
-    a_z[:, :] = tmp
+    copy_into(tmp, a_z)
     rotation_exp_into(z1, z2, z3, 1.0, rot)
     matmul_into(rot, a_x, tmp)
-    a_x[:, :] = tmp
+    copy_into(tmp, a_x)
     state[0], state[1], state[2] = lat, lon, alt
     state[3], state[4], state[5] = v1, v2, v3
     state[6], state[7], state[8], state[9], state[10], state[11] = (
@@ -234,8 +234,11 @@ def _precise_kernel(
     increments (flight.imu_synth), which holds them already. An empty altimeter_m is the free
     vertical channel; else altimeter_m[i] is the altimeter height at t_i.
     """
-    a_z = L0.copy()
-    a_x = np.eye(3)
+    a_z = np.empty((3, 3))
+    copy_into(L0, a_z)
+    a_x = np.zeros((3, 3))
+    for r in range(3):
+        a_x[r, r] = 1.0
     rot = np.empty((3, 3))
     tmp = np.empty((3, 3))
     L = np.empty((3, 3))

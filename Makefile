@@ -12,6 +12,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
+	$(BIN)/python -m ins_sim warmup
 	$(BIN)/python -m ins_sim fly scenarios/takeoff.yaml
 	$(BIN)/python -m ins_sim navigate runs/takeoff --gravity jsbsim
 	$(BIN)/python -m ins_sim export runs/takeoff --kml runs/takeoff/takeoff.kml --gpx runs/takeoff/takeoff.gpx

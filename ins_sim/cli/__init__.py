@@ -67,6 +67,10 @@ COMMANDS = {
         "allan",
         "Allan deviation of a corrupted log's six channels against its sensor-error model",
     ),
+    "warmup": (
+        "warmup",
+        "compile every numerical kernel into numba's cache now, so that no later run compiles",
+    ),
 }
 """Command name: (module of ins_sim.cli, summary)."""
 INSTALLED_NAME = "ins-sim"

@@ -129,7 +129,9 @@ def attitude_matrix(psi_rad, theta_rad, gamma_rad):
         *(np.asarray(a, dtype=float) for a in (psi_rad, theta_rad, gamma_rad))
     )
     out = np.empty(psi.shape + (3, 3))
-    _matrices(psi.reshape(-1), theta.reshape(-1), gamma.reshape(-1), out.reshape(-1, 3, 3))
+    # contiguous angles whatever the caller's (a table's columns are strided): one signature
+    flat = (np.ascontiguousarray(a.reshape(-1)) for a in (psi, theta, gamma))
+    _matrices(*flat, out.reshape(-1, 3, 3))
     return out
 
 

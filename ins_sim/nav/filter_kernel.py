@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 from ins_sim.constants import EARTH_RATE_RADPS
-from ins_sim.nav.attitude import angles_of, rotation_exp_into
+from ins_sim.nav.attitude import angles_of, copy_into, rotation_exp_into
 from ins_sim.nav.earth import gravity_enu_mps2, radii_m
 from ins_sim.nav.precise import attitude_into, precise_step
 
@@ -43,7 +43,7 @@ MIS_ROW = np.array([i for i, _ in MISALIGNED], dtype=np.int64)
 MIS_COL = np.array([j for _, j in MISALIGNED], dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _skew(a0, a1, a2, out, r, c):
     """Write [a x] (the usual cross-product matrix) into out[r:r+3, c:c+3]."""
     out[r, c] = 0.0
@@ -55,6 +55,22 @@ def _skew(a0, a1, a2, out, r, c):
     out[r + 2, c] = -a1
     out[r + 2, c + 1] = a0
     out[r + 2, c + 2] = 0.0
+
+
+@njit(cache=True, inline="always")
+def _copy1(a, out):
+    """out = a for 1-D arrays, element by element (numba compiles a slice assignment with its
+    shape checks in seconds)."""
+    for k in range(a.shape[0]):
+        out[k] = a[k]
+
+
+@njit(cache=True, inline="always")
+def _copy2(a, out):
+    """out = a for 2-D arrays, element by element (as _copy1)."""
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            out[i, j] = a[i, j]
 
 
 @njit(cache=True)
@@ -240,7 +256,7 @@ def _feedback(x, state, a_z, a_x, L, bias, rot, tmp):
             for k in range(3):
                 s += L[i, k] * rot[k, j]
             tmp[i, j] = s
-    a_z[:, :] = tmp
+    copy_into(tmp, a_z)
     for i in range(3):
         for j in range(3):
             a_x[i, j] = 1.0 if i == j else 0.0
@@ -499,8 +515,11 @@ def filter_kernel(
     n = omega_radps.shape[0]
     nx = P.shape[0]
     nb = nx - 9
-    a_z = L0.copy()
-    a_x = np.eye(3)
+    a_z = np.empty((3, 3))
+    copy_into(L0, a_z)
+    a_x = np.zeros((3, 3))
+    for k in range(3):
+        a_x[k, k] = 1.0
     rot = np.empty((3, 3))
     tmp = np.empty((3, 3))
     L = np.empty((3, 3))
@@ -518,6 +537,9 @@ def filter_kernel(
     C = np.zeros((3, 3))
     fn = np.zeros(3)
     wsum = np.zeros(3)
+    # False, as a runtime bool: precise_step's altimeter loop is the filter's measurement here,
+    # and a literal False would compile precise_step a second time
+    no_baro_loop = n < 0
     wb = np.zeros(3)
     fb = np.zeros(3)
     wc = np.empty(6)  # the corrected rate and specific force of a sample
@@ -580,7 +602,7 @@ def filter_kernel(
                 for k in range(nx):
                     acc += Phi[r, k] * xhat[k]
                 x[r] = acc
-            xhat[:] = x
+            _copy1(x, xhat)
             # the Gauss-Markov estimates decay as their mean does
             if i_gg >= 0:
                 for k in range(3):
@@ -590,10 +612,15 @@ def filter_kernel(
                     bias[i_ga - 9 + k] *= np.exp(-span / tau_a[k])
         if point:
             feedback_on = i >= n_align
-            grid_xp[n_grid] = xhat
+            _copy1(xhat, grid_xp[n_grid])
             if store_smoother:
-                grid_Ppred[n_grid] = P
-                grid_Phi[n_grid] = Phi if i > 0 else np.eye(nx)
+                _copy2(P, grid_Ppred[n_grid])
+                if i > 0:
+                    _copy2(Phi, grid_Phi[n_grid])
+                else:
+                    for r in range(nx):
+                        for k in range(nx):
+                            grid_Phi[n_grid, r, k] = 1.0 if r == k else 0.0
             xsum[:] = 0.0
             if i <= n_align and i > 0 and count > 0:
                 # zero rate: the interval's mean rate less the bias is L u_x
@@ -819,10 +846,10 @@ def filter_kernel(
                     xsum[k] += xhat[k]
                     xhat[k] = 0.0
             grid_index[n_grid] = i
-            grid_P[n_grid] = P
-            grid_x[n_grid] = xsum
-            grid_xr[n_grid] = xhat
-            grid_L[n_grid] = L
+            _copy2(P, grid_P[n_grid])
+            _copy1(xsum, grid_x[n_grid])
+            _copy1(xhat, grid_xr[n_grid])
+            copy_into(L, grid_L[n_grid])
             for k in range(nb):
                 grid_bias[n_grid, k] = bias[k]
             n_grid += 1
@@ -889,7 +916,7 @@ def filter_kernel(
             h,
             weight,
             gravity_model,
-            False,
+            no_baro_loop,
             0.0,
             0.0,
             0.0,

@@ -144,7 +144,7 @@ def _stdout_closed():
 
 FIRST_RUN_NOTE = (
     "this first run compiles the numerical kernels (numba) into its cache, once; later runs "
-    "load them and start at once"
+    "load them and start at once (the warmup command compiles them all ahead of time)"
 )
 
 

@@ -67,6 +67,10 @@ COMMANDS = {
         "allan",
         "Allan deviation of a corrupted log's six channels against its sensor-error model",
     ),
+    "warmup": (
+        "warmup",
+        "compile every numerical kernel into numba's cache now, so that no later run compiles",
+    ),
 }
 """Command name: (module of ins_sim.cli, summary)."""
 INSTALLED_NAME = "ins-sim"
@@ -140,7 +144,7 @@ def _stdout_closed():
 
 FIRST_RUN_NOTE = (
     "this first run compiles the numerical kernels (numba) into its cache, once; later runs "
-    "load them and start at once"
+    "load them and start at once (the warmup command compiles them all ahead of time)"
 )
 
 

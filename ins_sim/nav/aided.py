@@ -38,7 +38,6 @@ from ins_sim.nav.filter_kernel import (
     KIND_ZUPT,
     MISALIGNED,
     _mm,
-    _mmt,
     filter_kernel,
 )
 from ins_sim.nav.navigator import Navigation, alignment_samples
@@ -383,7 +382,7 @@ def _smooth(P, Ppred, Phi, x, xp, xr):
     d = np.where(zero, 1.0, d)
     scaled = Ppred[1:] / (d[:, :, None] * d[:, None, :])
     scaled = scaled + np.eye(nx)[None] * zero[:, :, None]
-    B = np.einsum("mij,mkj->mik", P[:-1], Phi[1:]) / d[:, None, :]
+    B = np.matmul(P[:-1], np.swapaxes(Phi[1:], 1, 2)) / d[:, None, :]
     A = np.linalg.solve(scaled, np.swapaxes(B, 1, 2))
     A = np.swapaxes(A, 1, 2) / d[:, None, :]
     _backward(np.ascontiguousarray(A), P, Ppred, x, xp, xr, s, Ps)
@@ -407,10 +406,13 @@ def _backward(A, P, Ppred, x, xp, xr, s, Ps):
             for j in range(nx):
                 D[i, j] = Ps[k + 1, i, j] - Ppred[k + 1, i, j]
         _mm(A[k], D, AD)
-        _mmt(AD, A[k], D)
+        # (A D) A^T is symmetric: its upper triangle only
         for i in range(nx):
             for j in range(i, nx):
-                value = P[k, i, j] + 0.5 * (D[i, j] + D[j, i])
+                acc = 0.0
+                for q in range(nx):
+                    acc += AD[i, q] * A[k, j, q]
+                value = P[k, i, j] + acc
                 Ps[k, i, j] = value
                 Ps[k, j, i] = value
 

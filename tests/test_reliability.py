@@ -311,6 +311,26 @@ def test_flying_the_same_flight_again_keeps_its_results(flown_run, capsys, run_c
 
 
 @pytest.mark.xdist_group("takeoff")
+def test_flying_the_same_flight_again_keeps_what_later_commands_added(flown_run, capsys, run_cli):
+    """corrupt and gnss add a log, fixes and their run.json entries to the run (make studies
+    corrupts cruise-1h): the same flight again keeps them all; another flight still asks."""
+    assert run_cli("corrupt", flown_run, "--preset", "consumer", "--name", "cheap")[0] == 0
+    assert run_cli("gnss", flown_run, "--name", "rx")[0] == 0
+    before = {
+        p: (flown_run / p).read_bytes() for p in files_of(flown_run) if (flown_run / p).is_file()
+    }
+    assert {"imu-cheap.txt", "gnss-rx.csv"} <= set(before)
+    status, out, _ = run_cli("fly", "takeoff", "--duration-s", "20", "--out", flown_run)
+    assert status == 0 and "kept" in out
+    assert {
+        p: (flown_run / p).read_bytes() for p in files_of(flown_run) if (flown_run / p).is_file()
+    } == before
+    status, _, err = run_cli("fly", "takeoff", "--duration-s", "21", "--out", flown_run)
+    assert status == 2
+    one_line(err, "holds results made from its flight", "--force")
+
+
+@pytest.mark.xdist_group("takeoff")
 def test_flying_another_flight_over_results_asks_for_force(flown_run, capsys, run_cli):
     before = files_of(flown_run)
     status, _, err = run_cli("fly", "takeoff", "--duration-s", "21", "--out", flown_run)

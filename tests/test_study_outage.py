@@ -15,7 +15,7 @@ from filter_mc import ERRORS, errors_of
 from ins_sim.app import corrupt as corrupt_app
 from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.start import StartPoint
-from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
+from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping, errors_to_mapping
 from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.studies import outage
 
@@ -34,6 +34,19 @@ def _fly(told):
     bad = corrupt_log(ideal, ERRORS, 7)
     return outage.fly_outages(
         bad, ideal, truth, START, CONFIG, told, RECEIVER, 5, 100.0, "integrating"
+    )
+
+
+def told_better():
+    """ERRORS with every bias and noise a hundred times smaller (the correlation times kept):
+    a filter told a better IMU than the log's."""
+    settings = errors_to_mapping(ERRORS)
+    return errors_from_mapping(
+        {
+            k: v if k.endswith("_time_s") else (np.asarray(v) / 100.0).tolist()
+            for k, v in settings.items()
+        },
+        "test",
     )
 
 
@@ -90,8 +103,7 @@ def test_the_matched_filter_s_ratio_is_near_one_and_a_wrong_one_s_is_not(matched
     overall = table[table["phasing"] == "all"].iloc[0]
     for name in ("horizontal", "vertical", "velocity"):
         assert 0.6 < overall[f"ratio_{name}"] < 1.7, (name, overall[f"ratio_{name}"])
-    told = errors_from_mapping({"preset": "navigation"}, "test")
-    wrong = outage.summary(_fly(told)[0])
+    wrong = outage.summary(_fly(told_better())[0])
     assert wrong[wrong["phasing"] == "all"].iloc[0]["ratio_horizontal"] > 3.0
 
 

@@ -318,23 +318,41 @@ def results_in(run_dir):
     )
 
 
+LATER = (("sensor_errors", "imu"), ("gnss", "file"))
+"""run.json's entries that commands after the flight add (corrupt, gnss), each with the field
+naming the run file it wrote."""
+
+
 def _same_run(run_dir, files):
-    """True if ``run_dir`` holds exactly the run files ``files`` ({name: bytes}); run.json is
-    compared without its versions."""
-    present = sorted(p.name for p in run_dir.iterdir() if is_run_file(p.name))
-    if present != sorted(files):
+    """True if ``run_dir`` holds the run files ``files`` ({name: bytes}) as they are, besides
+    what later commands added to it: the logs and fixes of sensor_errors.NAME and gnss.NAME
+    entries the flight does not have, and those entries in run.json (compared without its
+    versions)."""
+    present = {p.name for p in run_dir.iterdir() if is_run_file(p.name)}
+    if not set(files) <= present:
         return False
-    for name, data in files.items():
-        if name == SETTINGS_NAME:
-            old = tables.read_json(run_dir / name)
-            old.pop("versions", None)
-            new = json.loads(data)
-            new.pop("versions", None)
-            if old != new:
-                return False
-        elif (run_dir / name).read_bytes() != data:
+    old = tables.read_json(run_dir / SETTINGS_NAME)
+    new = json.loads(files[SETTINGS_NAME])
+    added = set()
+    for record in (old, new):
+        record.pop("versions", None)
+    for key, field in LATER:
+        mine = new.get(key) or {}
+        theirs = old.get(key) if isinstance(old.get(key), dict) else {}
+        if any(theirs.get(name) != entry for name, entry in mine.items()):
             return False
-    return True
+        added |= {recorded_file(old, key, name, field) for name in theirs if name not in mine}
+        if key in new:
+            old[key] = new[key]
+        else:
+            old.pop(key, None)
+    if old != new or present - set(files) - added:
+        return False
+    return all(
+        (run_dir / name).read_bytes() == data
+        for name, data in files.items()
+        if name != SETTINGS_NAME
+    )
 
 
 def write_run(out_dir, log, truth, settings, extra_logs=(), force=False, extra_files=None):
@@ -343,7 +361,8 @@ def write_run(out_dir, log, truth, settings, extra_logs=(), force=False, extra_f
     added), the (file name, ImuLog) ``extra_logs`` and the {file name: bytes} ``extra_files``
     (a scenario's GNSS fixes).
 
-    A folder that already holds these very bytes is left as it is, results and all (returns
+    A folder that already holds these very bytes, beside what later commands added to it
+    (corrupt's logs, gnss's fixes: _same_run), is left as it is, results and all (returns
     False). A run directory holding results (results_in) is replaced only with ``force``;
     a folder that is not a run directory never. Returns True when the run was written.
     """

@@ -317,5 +317,6 @@ def _findings(table):
         f"Over all {int(overall['outages'])} outages the ratios are {ratios}; the sampling "
         f"spread alone of a two-dimensional error over these outages is {100.0 * spread:.0f} %. "
         "A filter told a better IMU than the log's is far outside: in tests/test_study_outage.py "
-        "one told the navigation preset on a tactical log shows ratios near 100."
+        "one told every bias and noise a hundred times smaller than the log's shows ratios of 19 "
+        "to 50."
     )

@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+WARM := $(VENV)/.warm
 
 .PHONY: demo test test-flightgear lint bench studies clean
 
@@ -11,8 +12,12 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
 	touch $(STAMP)
 
-demo: $(STAMP)
+# numba's cache filled ahead of time, once per install (a later change recompiles on demand)
+$(WARM): $(STAMP)
 	$(BIN)/python -m ins_sim warmup
+	touch $(WARM)
+
+demo: $(WARM)
 	$(BIN)/python -m ins_sim fly scenarios/takeoff.yaml
 	$(BIN)/python -m ins_sim navigate runs/takeoff --gravity jsbsim
 	$(BIN)/python -m ins_sim export runs/takeoff --kml runs/takeoff/takeoff.kml --gpx runs/takeoff/takeoff.gpx

@@ -29,7 +29,7 @@ from ins_sim.sensors.presets import PRESETS
 
 NOISE = GnssNoise(2.1, 3.6, 0.05)
 pytestmark = pytest.mark.xdist_group("filter")
-"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
+"""One worker for the filter's tests: its compiled loop is compiled once (about 20 s cold)."""
 NO_FIXES = pd.DataFrame({c: np.zeros(0) for c in ("t_s", "lat_deg", "lon_deg", "alt_m")})
 
 

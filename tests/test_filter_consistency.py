@@ -40,7 +40,7 @@ NOISE = GnssNoise(2.1, 3.6, 0.05, lever_arm_m=ARM_M, latency_s=LATENCY_S)
 BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9)}
 
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("filter")]
-"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
+"""One worker for the filter's tests: its compiled loop is compiled once (about 20 s cold)."""
 
 
 @pytest.fixture(scope="module")

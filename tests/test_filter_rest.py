@@ -51,7 +51,7 @@ from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.sensors.presets import PRESETS
 
 pytestmark = pytest.mark.xdist_group("filter")
-"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
+"""One worker for the filter's tests: its compiled loop is compiled once (about 20 s cold)."""
 
 LAT_DEG, LON_DEG, ALT_M = 55.7, 37.6, 150.0
 ANGLES_DEG = (-30.0, 0.45, 0.0)

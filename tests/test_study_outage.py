@@ -20,7 +20,7 @@ from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.studies import outage
 
 pytestmark = pytest.mark.xdist_group("filter")
-"""One worker for the filter's tests: its compiled loop is compiled once (about 50 s cold)."""
+"""One worker for the filter's tests: its compiled loop is compiled once (about 20 s cold)."""
 
 ALIGN_S, DURATION_S = 180.0, 1040.0
 """Alignment, then CONVERGE_S (300 s) with GNSS and three outages in each phasing."""

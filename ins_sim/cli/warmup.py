@@ -2,7 +2,7 @@
 (app.warmup)."""
 
 EXAMPLES = """examples:
-  %(prog)s            # once after installing; make demo runs it first
+  %(prog)s            # once after installing; make demo runs it once per install
 """
 
 

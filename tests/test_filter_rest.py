@@ -191,7 +191,7 @@ def test_the_averaged_attitude_nees_at_rest_inside_its_band(matched):
 def test_the_position_and_velocity_at_rest_not_overconfident(matched, name):
     """Only the upper side of the band: the zero-velocity updates assume a parked aircraft's
     sway of ZUPT_SIGMA_MPS (0.01 m/s), which this log, exactly at rest, does not have, so the
-    filter is conservative here (velocity NEES 0.5-1, position 1.5-2.4 against 3)."""
+    filter is conservative here (velocity NEES under 0.9, position 1.5-2.4 against 3)."""
     values = _averaged_nees(matched, name)
     assert (values <= averaged_band(N_RUNS, 3)[1]).mean() >= 0.9, values
 

@@ -310,13 +310,21 @@ def _screen(session):
 
 
 def _wait_for(session, text, timeout_s):
+    return _wait_for_all(session, (text,), timeout_s)
+
+
+def _wait_for_all(session, texts, timeout_s):
+    """The screen once it shows every one of ``texts``: curses draws the panel line by line,
+    and a capture between two lines holds only its top (CI saw "ALIGNING" without the
+    controls' lines once)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         screen = _screen(session)
-        if text in screen:
+        if all(text in screen for text in texts):
             return screen
         time.sleep(0.1)
-    raise AssertionError(f"{text!r} never shown; the screen:\n{_screen(session)}")
+    missing = [text for text in texts if text not in _screen(session)]
+    raise AssertionError(f"{missing!r} never shown; the screen:\n{_screen(session)}")
 
 
 @pytest.mark.slow
@@ -339,11 +347,9 @@ def test_keyboard_panel_under_tmux_flies_a_takeoff(tmp_path):
     )
     assert started.returncode == 0
     try:
-        screen = _wait_for(session, "ALIGNING", 60.0)
-        for label in ("pitch", "bank", "heading", "airspeed", "altitude", "vertical speed"):
-            assert label in screen, label
-        for label in ("thrust", "elevator", "aileron", "rudder", "brakes ON", "flaps", "q "):
-            assert label in screen, label
+        instruments = ("pitch", "bank", "heading", "airspeed", "altitude", "vertical speed")
+        controls = ("thrust", "elevator", "aileron", "rudder", "brakes ON", "flaps", "q ")
+        _wait_for_all(session, ("ALIGNING", *instruments, *controls), 60.0)
         keys = ["b"] + ["+"] * 20 + ["Down"] * 3 + ["Right", "x"]
         _tmux("send-keys", "-t", session, *keys)
         screen = _wait_for(session, "thrust    100 %", 10.0)

@@ -4,7 +4,6 @@ realisation k draws the sensor errors (sensors.error_model) and the GNSS fixes
 errors against the truth beside the filter's covariances, at the covariance grid's points."""
 
 import math
-from dataclasses import replace
 
 import numpy as np
 from aided_flight import ALT_M, LAT_DEG, LON_DEG, flight
@@ -15,7 +14,12 @@ from ins_sim.nav.attitude import frame_matrices
 from ins_sim.nav.config import NavigatorConfig
 from ins_sim.nav.earth import radii_m
 from ins_sim.nav.start import StartPoint
-from ins_sim.sensors.error_model import MATRICES, corrupt_log, errors_from_mapping
+from ins_sim.sensors.error_model import (
+    COUPLING,
+    corrupt_log,
+    errors_from_mapping,
+    errors_to_mapping,
+)
 
 ERRORS = errors_from_mapping(
     {
@@ -59,19 +63,16 @@ def errors_of(frame, truth):
     return out
 
 
-CALIBRATION = ("gyro_scale_factor_ppm", "accel_scale_factor_ppm") + MATRICES
-
-
 def drawn_calibration(errors, seed):
     """``errors`` with each scale factor and misalignment drawn from N(0, setting^2) (the
     filter's prior, nav.aided._calibration_priors), seeded: a unit of the model's population,
     where sensors.error_model applies the settings themselves to every run."""
     rng = np.random.default_rng(seed)
-    drawn = {key: np.asarray(getattr(errors, key)) for key in CALIBRATION}
-    drawn = {key: value * rng.standard_normal(value.shape) for key, value in drawn.items()}
-    return replace(
-        errors, **{k: tuple(map(tuple, v)) if v.ndim == 2 else tuple(v) for k, v in drawn.items()}
-    )
+    settings = errors_to_mapping(errors)
+    for key in COUPLING:
+        value = np.asarray(settings[key])
+        settings[key] = (value * rng.standard_normal(value.shape)).tolist()
+    return errors_from_mapping(settings, "drawn_calibration")
 
 
 def monte_carlo(

@@ -153,6 +153,8 @@ def test_discretisation_through_a_60_s_outage(calibration, bound):
         tau,
         np.array([0.0, 0.0, 0.05]),
         np.array([0.0, 0.0, 9.81]),
+        15,
+        18,
         21 if calibration else -1,
         27 if calibration else -1,
     )
@@ -225,9 +227,9 @@ def test_a_scale_factor_or_misalignment_acts_as_a_bias_times_the_rate():
     wb = np.array([0.01, -0.02, 0.05])
     fb = np.array([0.3, 4.9, 9.5])
     noise = np.zeros((4, 3))
-    absent = -np.ones(3)
-    args = (math.radians(55.7), 1000.0, 10.0, 60.0, 1.0, C, C @ fb, 9.81, noise, absent)
-    _system(F, Qc, *args, absent, np.ones(3), np.ones(3), wb, fb, 15, 21)
+    no_markov = np.zeros(3)
+    args = (math.radians(55.7), 1000.0, 10.0, 60.0, 1.0, C, C @ fb, 9.81, noise, no_markov)
+    _system(F, Qc, *args, no_markov, np.ones(3), np.ones(3), wb, fb, -1, -1, 15, 21)
     for j in range(3):
         np.testing.assert_allclose(F[:, 15 + j], F[:, 9 + j] * wb[j], rtol=1e-15)
         np.testing.assert_allclose(F[:, 18 + j], F[:, 12 + j] * fb[j], rtol=1e-15)

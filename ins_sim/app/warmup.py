@@ -5,6 +5,7 @@ two realizations with and without the filter on one worker. Every kernel is so c
 very argument types the commands pass it; a later run loads it instead of compiling it, and a
 warmup on a full cache compiles nothing (docs/conventions.md, "Compiled kernels and speed")."""
 
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -34,8 +35,6 @@ MONTE_CARLO_RUNS = 2
 def cache_files(since_s=None):
     """numba's cache files (*.nbc, one a compiled signature) of the ins_sim kernels loaded in
     this process, those written at or after the time ``since_s`` (time.time(), s) if given."""
-    import sys
-
     from numba.core.registry import CPUDispatcher
 
     folders = {

@@ -12,24 +12,16 @@ without an update leave the NIS columns empty and out of its share. Sums run ove
 realizations in the order of their numbers: the bytes do not depend on the cluster.
 """
 
+from dataclasses import fields
+
 import numpy as np
 import pandas as pd
 
 from ins_sim.analysis.consistency import PROBABILITY, averaged_band, share_inside
 from ins_sim.montecarlo.realization import CONSISTENCY
+from ins_sim.sensors.error_model import SIGNED
 
 NEES = ("nees_position", "nees_velocity", "nees_attitude")
-FIXED = (
-    "gyro_bias_dph",
-    "gyro_scale_factor_ppm",
-    "gyro_misalignment_rad",
-    "accel_bias_mps2",
-    "accel_scale_factor_ppm",
-    "accel_misalignment_rad",
-)
-"""The settings every realization applies as they are (sensors.error_model), which the
-filter takes as one sigma of a random constant (nav.aided): with any of them, the runs share
-an error and the averaged NEES is not the chi^2 test (docs/filter.md)."""
 DECIMALS = 4
 """Digits after the point of the NEES and NIS columns."""
 
@@ -78,13 +70,17 @@ def shares(frame):
 
 def summary_of(frame, n_runs, errors):
     """summary.json's consistency entry; ``errors`` the SensorErrors of the realizations,
-    whose nonzero FIXED settings it names."""
+    whose nonzero error_model.SIGNED settings it names, in the settings' order: every run
+    applies them as they are, so the runs share an error and the averaged NEES is not the
+    chi^2 test (docs/filter.md)."""
     return {
         "probability": PROBABILITY,
         "runs": n_runs,
         "nees_band": [float(frame["nees_low"].iloc[0]), float(frame["nees_high"].iloc[0])],
         "share_inside": shares(frame),
-        "same_in_every_run": [key for key in FIXED if np.any(getattr(errors, key))],
+        "same_in_every_run": [
+            f.name for f in fields(errors) if f.name in SIGNED and np.any(getattr(errors, f.name))
+        ],
     }
 
 

@@ -362,17 +362,38 @@ def _propagate(P, Phi, Qd, work):
 
 @njit(cache=True)
 def _system(
-    F, Qc, lat, alt, v1, v2, v3, C, fn, g_up, noise, gm_g, gm_a, tau_g, tau_a, wb, fb, i_sf, i_ma
+    F,
+    Qc,
+    lat,
+    alt,
+    v1,
+    v2,
+    v3,
+    C,
+    fn,
+    g_up,
+    noise,
+    gm_g,
+    gm_a,
+    tau_g,
+    tau_a,
+    wb,
+    fb,
+    i_gg,
+    i_ga,
+    i_sf,
+    i_ma,
 ):
     """The continuous error model F and white-noise density Qc (docs/filter.md, "Error
     model") at the interval's mean C (instrument to geographic axes) and specific force fn
     (geographic axes), the state's position and velocity.
 
     noise (4, 3): ARW (rad/s/sqrt(Hz)), VRW (m/s^2/sqrt(Hz)), gyro and accelerometer rate
-    random walks; gm_g, gm_a: steady sigma of the Gauss-Markov biases (rad/s, m/s^2) or
-    negative indices when absent; tau: their correlation times. wb, fb: the interval's mean
-    rate (rad/s) and specific force (m/s^2) in instrument axes, which the scale-factor
-    (state i_sf) and misalignment (i_ma) errors multiply; negative indices when absent."""
+    random walks; gm_g, gm_a: steady sigma of the Gauss-Markov biases (rad/s, m/s^2), tau:
+    their correlation times, i_gg, i_ga their first states; wb, fb: the interval's mean rate
+    (rad/s) and specific force (m/s^2) in instrument axes, which the scale-factor (state i_sf)
+    and misalignment (i_ma) errors multiply; the indices of nav.aided.StateLayout, negative
+    for a block the model does not have."""
     F[:, :] = 0.0
     Qc[:, :] = 0.0
     r_east, r_north = radii_m(lat)
@@ -419,19 +440,18 @@ def _system(
     for k in range(3):
         Qc[9 + k, 9 + k] = noise[2, k] ** 2
         Qc[12 + k, 12 + k] = noise[3, k] ** 2
-    if gm_g[0] >= 0.0:
+    if i_gg >= 0:
         for i in range(3):
             for j in range(3):
-                F[6 + i, 15 + j] = C[i, j]
-            F[15 + i, 15 + i] = -1.0 / tau_g[i]
-            Qc[15 + i, 15 + i] = 2.0 * gm_g[i] ** 2 / tau_g[i]
-    if gm_a[0] >= 0.0:
-        j0 = 18 if gm_g[0] >= 0.0 else 15
+                F[6 + i, i_gg + j] = C[i, j]
+            F[i_gg + i, i_gg + i] = -1.0 / tau_g[i]
+            Qc[i_gg + i, i_gg + i] = 2.0 * gm_g[i] ** 2 / tau_g[i]
+    if i_ga >= 0:
         for i in range(3):
             for j in range(3):
-                F[3 + i, j0 + j] = -C[i, j]
-            F[j0 + i, j0 + i] = -1.0 / tau_a[i]
-            Qc[j0 + i, j0 + i] = 2.0 * gm_a[i] ** 2 / tau_a[i]
+                F[3 + i, i_ga + j] = -C[i, j]
+            F[i_ga + i, i_ga + i] = -1.0 / tau_a[i]
+            Qc[i_ga + i, i_ga + i] = 2.0 * gm_a[i] ** 2 / tau_a[i]
     # the error of the corrected increment is -(db + diag(ds) y + dM y): phi' += C diag(w) ds_g
     # + C dM_g w, dv' -= C diag(f) ds_a + C dM_a f
     if i_sf >= 0:
@@ -463,6 +483,8 @@ def filter_kernel(
     gm_a,
     tau_g,
     tau_a,
+    i_gg,
+    i_ga,
     i_sf,
     i_ma,
     grid_n,
@@ -499,8 +521,9 @@ def filter_kernel(
     updates) written.
 
     state (STEP_STATE,), L0: the start (nav.precise.start_state); P (nx, nx): the start's
-    covariance, advanced in place. i_sf, i_ma: the first scale-factor and misalignment states
-    (six and twelve), negative when the model has none. Fixes j: validity time fix_t[j] (s),
+    covariance, advanced in place. i_gg, i_ga, i_sf, i_ma: the first Gauss-Markov (three
+    each), scale-factor (six) and misalignment (twelve) states (nav.aided.StateLayout),
+    negative when the model has none. Fixes j: validity time fix_t[j] (s),
     antenna latitude, longitude (rad), height (m) fix_pos[j], velocity fix_vel[j] (NaN: none),
     one-sigma (horizontal, vertical, velocity) fix_sigma[j]. gates[dof]: the chi^2 gate of an
     update with dof measurements. Zero-velocity and zero-rate updates at every grid point inside
@@ -544,8 +567,6 @@ def filter_kernel(
     fb = np.zeros(3)
     wc = np.empty(6)  # the corrected rate and specific force of a sample
     wn = np.empty(6)  # ... and of the next one (the lookahead)
-    i_gg = 15 if gm_g[0] >= 0.0 else -1
-    i_ga = (18 if i_gg >= 0 else 15) if gm_a[0] >= 0.0 else -1
     u = EARTH_RATE_RADPS
     span = 0.0
     count = 0
@@ -587,6 +608,8 @@ def filter_kernel(
                 tau_a,
                 wb,
                 fb,
+                i_gg,
+                i_ga,
                 i_sf,
                 i_ma,
             )

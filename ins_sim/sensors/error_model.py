@@ -109,13 +109,12 @@ DESCRIPTIONS = {
     "accel_quantum_mps": "quantum of the accelerometer velocity increment, m/s",
 }
 MATRICES = ("gyro_misalignment_rad", "accel_misalignment_rad")
-SIGNED = (
-    "gyro_bias_dph",
-    "gyro_scale_factor_ppm",
-    "accel_bias_mps2",
-    "accel_scale_factor_ppm",
-) + MATRICES
-"""Every other setting is a sigma, a density, a time or a quantum and may not be negative."""
+COUPLING = ("gyro_scale_factor_ppm", "accel_scale_factor_ppm") + MATRICES
+"""The scale-factor and misalignment settings."""
+SIGNED = ("gyro_bias_dph", "accel_bias_mps2") + COUPLING
+"""The settings every run applies as they are (the aided filter takes each as one sigma of a
+random constant); every other setting is a sigma, a density, a time or a quantum and may not
+be negative."""
 
 
 def _matrix(value, where, key):

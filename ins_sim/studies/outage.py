@@ -33,6 +33,7 @@ from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
 from ins_sim.nav.config import Method, NavigatorConfig
 from ins_sim.parameters import flag
 from ins_sim.scoring import nav_errors
+from ins_sim.sensors.error_model import COUPLING
 from ins_sim.sensors.gnss import GnssSettings
 from ins_sim.studies.common import StudyResult, markdown_table
 
@@ -241,15 +242,7 @@ def _markdown(table, run_dir, inp, errors, model_source, receiver, seed, gnss):
     n_all = int(table["outages"].iloc[-1])
     phases = ", ".join(f"{p:g}" for p in PHASES_S)
     source = f"run.json gnss.{gnss}" if gnss else "the receiver defaults of the gnss command"
-    calibrated = any(
-        np.any(np.asarray(getattr(errors, key)))
-        for key in (
-            "gyro_scale_factor_ppm",
-            "gyro_misalignment_rad",
-            "accel_scale_factor_ppm",
-            "accel_misalignment_rad",
-        )
-    )
+    calibrated = any(np.any(np.asarray(getattr(errors, key))) for key in COUPLING)
     model = (
         "its scale factors and misalignments are among the filter's states, each a random "
         "constant whose sigma is the setting's magnitude"

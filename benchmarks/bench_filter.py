@@ -54,7 +54,7 @@ def inputs():
     return log, StartPoint(lat, lon, alt), fixes
 
 
-def main(repeats=5):
+def main(repeats=9):
     log, start, fixes = inputs()
     config = NavigatorConfig(method="precise", align_s=ALIGN_S)
     noise = GnssNoise(2.1, 3.6, 0.05)

@@ -19,9 +19,15 @@ from synth import EARTH_RATE_RADPS, helmert_g, stationary
 
 from ins_sim.exceptions import InputError
 from ins_sim.flight.gnss import simulate
-from ins_sim.nav.aided import FilterSettings, GnssNoise, navigate_aided
+from ins_sim.nav.aided import FilterSettings, GnssNoise, _smooth, navigate_aided
 from ins_sim.nav.config import NavigatorConfig
-from ins_sim.nav.filter_kernel import MISALIGNED, _levelling_mix, _system, _transition
+from ins_sim.nav.filter_kernel import (
+    MISALIGNED,
+    _levelling_mix,
+    _second_order,
+    _system,
+    _transition,
+)
 from ins_sim.nav.start import StartPoint
 from ins_sim.sensors.error_model import corrupt_log, errors_from_mapping
 from ins_sim.sensors.gnss import GnssSettings
@@ -259,3 +265,61 @@ def test_bad_inputs_are_one_line_errors():
     baro = NavigatorConfig(method="precise", init="truth", align_s=1.0, vertical="baro2")
     with pytest.raises(InputError, match="altimeter heights at all"):
         navigate_aided(log, START, baro, fixes, settings, truth=truth)
+
+
+def test_the_smoother_s_recursion_is_the_textbook_rts():
+    """nav.aided._smooth, which solves only the gain rows of states that move or take noise
+    (a random constant's row is the unit row: Phi A = I - Qd Ppred^-1), against the RTS
+    recursion with every gain A_k = P_k Phi^T Ppred^-1 from an explicit inverse, on a random
+    system of 12 states, 5 of them random constants and one a random walk; Ppred = Phi P
+    Phi^T + Qd exactly as the filter's propagation makes it."""
+    rng = np.random.default_rng(3)
+    nx, m, constants = 12, 40, [2, 5, 6, 9, 11]
+    moving = [i for i in range(nx) if i not in constants]
+    P, Ppred, Phi = np.empty((3, m, nx, nx))
+    x, xp, xr = rng.normal(size=(3, m, nx))
+    for k in range(m):
+        Phi[k] = np.eye(nx)
+        Phi[k][np.ix_(moving, range(nx))] += 0.1 * rng.normal(size=(len(moving), nx))
+        Phi[k][3] = np.eye(nx)[3]  # carried unchanged, but noise reaches it (a random walk)
+        G = rng.normal(size=(nx, nx))
+        P[k] = G @ G.T + np.eye(nx)
+        if k > 0:
+            N = rng.normal(size=(len(moving), len(moving)))
+            Qd = np.zeros((nx, nx))
+            Qd[np.ix_(moving, moving)] = 0.1 * N @ N.T
+            Ppred[k] = Phi[k] @ P[k - 1] @ Phi[k].T + Qd
+            Ppred[k][constants, constants] = P[k - 1][constants, constants]  # bit for bit
+    s, Ps = _smooth(P, Ppred, Phi, x, xp, xr)
+    s_ref, Ps_ref = np.empty((m, nx)), np.empty((m, nx, nx))
+    s_ref[-1], Ps_ref[-1] = xr[-1], P[-1]
+    for k in range(m - 2, -1, -1):
+        A = P[k] @ Phi[k + 1].T @ np.linalg.inv(Ppred[k + 1])
+        s_ref[k] = xr[k] + A @ (s_ref[k + 1] + x[k + 1] - xp[k + 1])
+        Ps_ref[k] = P[k] + A @ (Ps_ref[k + 1] - Ppred[k + 1]) @ A.T
+    np.testing.assert_allclose(s, s_ref, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(Ps, Ps_ref, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("heading_sigma_rad", [0.131, 0.02])
+def test_the_second_order_covariance_is_that_of_the_exact_term(heading_sigma_rad):
+    """filter_kernel._second_order against 400 000 rotation vectors drawn from its P (the
+    tilts 3' each, correlated with the heading): the sample covariance of the second-order
+    term (1/2) phi x (phi x w) of the computed force exp(-[phi x]) f, written as cross
+    products, within 3 % of the formula; and the exact term exp(-[phi x]) w - w + phi x w of
+    scipy's rotations, whose third-order rest is small at these angles, within 5 %."""
+    rng = np.random.default_rng(11)
+    tilt = 3.0 / 3437.75
+    sd = np.array([tilt, tilt, heading_sigma_rad])
+    rho = np.array([[1.0, 0.3, 0.2], [0.3, 1.0, -0.4], [0.2, -0.4, 1.0]])
+    M = rho * np.outer(sd, sd)
+    P = np.zeros((9, 9))
+    P[6:9, 6:9] = M
+    w = np.array([0.4, 2.5, 9.81])  # a run-up's force and gravity over 1 s, m/s
+    q2 = np.empty((3, 3))
+    _second_order(P, w, q2)
+    phi = rng.multivariate_normal(np.zeros(3), M, size=400_000)
+    term = 0.5 * np.cross(phi, np.cross(phi, w))
+    np.testing.assert_allclose(np.cov(term.T), q2, rtol=0.03, atol=0.03 * np.abs(q2).max())
+    exact = Rotation.from_rotvec(-phi).apply(w) - w + np.cross(phi, w)
+    np.testing.assert_allclose(np.cov(exact.T), q2, rtol=0.05, atol=0.05 * np.abs(q2).max())

@@ -37,7 +37,6 @@ from ins_sim.nav.filter_kernel import (
     KIND_ZERO_RATE,
     KIND_ZUPT,
     MISALIGNED,
-    _mm,
     filter_kernel,
 )
 from ins_sim.nav.navigator import Navigation, alignment_samples
@@ -376,42 +375,79 @@ def _smooth(P, Ppred, Phi, x, xp, xr):
     s[-1] = xr[-1]
     Ps = np.empty_like(P)
     Ps[-1] = P[-1]
+    # Phi A_k = I - Qd Ppred^-1: a state that Phi carries unchanged and no noise reaches (a
+    # random constant) has the unit row in A, so only the other rows are solved for
+    dynamic = np.flatnonzero(
+        ~(
+            (Phi[1:] == np.eye(nx)[None]).all(axis=(0, 2))
+            & (
+                np.diagonal(Ppred[1:], axis1=1, axis2=2) == np.diagonal(P[:-1], axis1=1, axis2=2)
+            ).all(axis=0)
+        )
+    )
     # gains A_k = P_k Phi_{k+1}^T Ppred_{k+1}^-1, solved in the scale of Ppred's diagonal
     d = np.sqrt(np.diagonal(Ppred[1:], axis1=1, axis2=2))
     zero = ~(d > 0.0)
     d = np.where(zero, 1.0, d)
     scaled = Ppred[1:] / (d[:, :, None] * d[:, None, :])
     scaled = scaled + np.eye(nx)[None] * zero[:, :, None]
-    B = np.matmul(P[:-1], np.swapaxes(Phi[1:], 1, 2)) / d[:, None, :]
+    B = np.matmul(P[:-1][:, dynamic], np.swapaxes(Phi[1:], 1, 2)) / d[:, None, :]
     A = np.linalg.solve(scaled, np.swapaxes(B, 1, 2))
     A = np.swapaxes(A, 1, 2) / d[:, None, :]
-    _backward(np.ascontiguousarray(A), P, Ppred, x, xp, xr, s, Ps)
+    _backward(np.ascontiguousarray(A), dynamic, P, Ppred, x, xp, xr, s, Ps)
     return s, Ps
 
 
 @njit(cache=True)
-def _backward(A, P, Ppred, x, xp, xr, s, Ps):
+def _backward(A, dynamic, P, Ppred, x, xp, xr, s, Ps):
     """The RTS recursion from the last point back: s_k = xr_k + A_k (s_k+1 + x_k+1 -
-    xp_k+1), Ps_k = P_k + A_k (Ps_k+1 - Ppred_k+1) A_k^T."""
+    xp_k+1), Ps_k = P_k + A_k (Ps_k+1 - Ppred_k+1) A_k^T, with A_k's rows ``dynamic`` (r, nx)
+    and unit rows for the other states."""
     m, nx = x.shape
+    r = dynamic.shape[0]
+    row = np.full(nx, -1)  # a state's row in A, -1 for a unit row
+    for q in range(r):
+        row[dynamic[q]] = q
+    delta = np.empty(nx)
     D = np.empty((nx, nx))
-    AD = np.empty((nx, nx))
+    AD = np.empty((nx, nx))  # (A D) row by row: A's row of the state, or D's own row
     for k in range(m - 2, -1, -1):
+        for j in range(nx):
+            delta[j] = s[k + 1, j] + x[k + 1, j] - xp[k + 1, j]
         for i in range(nx):
-            acc = 0.0
-            for j in range(nx):
-                acc += A[k, i, j] * (s[k + 1, j] + x[k + 1, j] - xp[k + 1, j])
-            s[k, i] = xr[k, i] + acc
+            q = row[i]
+            if q < 0:
+                s[k, i] = xr[k, i] + delta[i]
+            else:
+                acc = 0.0
+                for j in range(nx):
+                    acc += A[k, q, j] * delta[j]
+                s[k, i] = xr[k, i] + acc
         for i in range(nx):
             for j in range(nx):
                 D[i, j] = Ps[k + 1, i, j] - Ppred[k + 1, i, j]
-        _mm(A[k], D, AD)
+        for i in range(nx):
+            q = row[i]
+            if q < 0:
+                for j in range(nx):
+                    AD[i, j] = D[i, j]
+            else:
+                for j in range(nx):
+                    AD[i, j] = 0.0
+                for p in range(nx):
+                    a = A[k, q, p]
+                    for j in range(nx):
+                        AD[i, j] += a * D[p, j]
         # (A D) A^T is symmetric: its upper triangle only
         for i in range(nx):
             for j in range(i, nx):
-                acc = 0.0
-                for q in range(nx):
-                    acc += AD[i, q] * A[k, j, q]
+                q = row[j]
+                if q < 0:
+                    acc = AD[i, j]
+                else:
+                    acc = 0.0
+                    for p in range(nx):
+                        acc += AD[i, p] * A[k, q, p]
                 value = P[k, i, j] + acc
                 Ps[k, i, j] = value
                 Ps[k, j, i] = value

@@ -292,6 +292,39 @@ def _reset_covariance(P, x, work):
 
 
 @njit(cache=True)
+def _second_order(P, w, q2):
+    """q2 = the covariance of the velocity error's second-order growth over a step whose
+    specific-force increment is w (m/s, geographic axes). The computed force is
+    exp(-[phi x]) f; its second-order term (1/2)[phi x]^2 w = (1/2) phi^T A_r phi in each axis
+    r, A_r = (e_r w^T + w e_r^T)/2 - w_r E, is left out of the linear model. For a Gaussian
+    phi ~ N(0, M) its covariance is (1/2) tr(A_r M A_s M) (the truncated second-order filter,
+    Gelb 1974, section 6.1); with a heading error c it is (1/2) P_cc^2 of the horizontal
+    increment's square, the along-track error -(c^2/2) w of a run-up from rest
+    (docs/filter.md, "Second-order term")."""
+    AM = np.empty((3, 3, 3))
+    for r in range(3):
+        for a in range(3):
+            for b in range(3):
+                acc = 0.0
+                for c in range(3):
+                    # A_r[a, c]
+                    value = -w[r] if a == c else 0.0
+                    if a == r:
+                        value += 0.5 * w[c]
+                    if c == r:
+                        value += 0.5 * w[a]
+                    acc += value * P[6 + c, 6 + b]
+                AM[r, a, b] = acc
+    for r in range(3):
+        for s in range(3):
+            acc = 0.0
+            for a in range(3):
+                for b in range(3):
+                    acc += AM[r, a, b] * AM[s, b, a]
+            q2[r, s] = 0.5 * acc
+
+
+@njit(cache=True)
 def _levelling_mix(P):
     """Add to the tilts' covariance the levelling updates' second-order error: the rotation
     vector's heading part c turns the up axis's displacement (b, -a) of the tilts (a, b) by
@@ -578,6 +611,8 @@ def filter_kernel(
     R = np.zeros((6, 6))
     y = np.zeros(6)
     prev = np.zeros(6)
+    force_step = np.zeros(3)
+    q2 = np.zeros((3, 3))
     attitude_into(a_z, a_x, L)
     for i in range(n):
         # a grid point at sample i: propagate P over the samples since the last one
@@ -619,6 +654,10 @@ def filter_kernel(
                 Qc[0:9, :] = 0.0
                 Qc[:, 0:9] = 0.0
             _transition(F, Qc, span, Phi, Qd, work, work2)
+            if i > n_align:
+                for r in range(3):
+                    force_step[r] = fn[r] * span
+                _second_order(P, force_step, q2)
             _propagate(P, Phi, Qd, work)
             for r in range(nx):
                 acc = 0.0
@@ -626,6 +665,15 @@ def filter_kernel(
                     acc += Phi[r, k] * xhat[k]
                 x[r] = acc
             _copy1(x, xhat)
+            if i > n_align:
+                # the second-order term's covariance, its position part integrated over the step
+                for r in range(3):
+                    for k in range(3):
+                        q = q2[r, k]
+                        P[r, k] += 0.25 * span * span * q
+                        P[r, 3 + k] += 0.5 * span * q
+                        P[3 + r, k] += 0.5 * span * q
+                        P[3 + r, 3 + k] += q
             # the Gauss-Markov estimates decay as their mean does
             if i_gg >= 0:
                 for k in range(3):

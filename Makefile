@@ -26,10 +26,21 @@ demo: $(WARM)
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
 
-# The real FlightGear, headless (needs fgfs, Xvfb, dbus-run-session, xwd); it remakes the
-# README's screenshot docs/flightgear.png.
+# The real FlightGear, headless (fgfs, Xvfb, dbus-run-session, xwd: installed from Debian's
+# packages where missing, about 3 GB with its data); it remakes the README's screenshot
+# docs/flightgear.png. SESSIONS=10 flies ten 10-minute hand flights one after another (one by
+# default), INS_SIM_FLIGHTGEAR_BEFORE=1 as before the pause and the shader hint; PYTEST_ARGS="-k
+# survive" runs only those.
+SESSIONS ?= 1
+FG_TOOLS := flightgear xvfb dbus x11-apps
 test-flightgear: $(STAMP)
-	INS_SIM_FLIGHTGEAR=1 INS_SIM_SCREENSHOT=docs/flightgear.png $(BIN)/python -m pytest -q -rs -s tests/test_flightgear.py
+	@if ! { command -v fgfs || test -x /usr/games/fgfs; } >/dev/null 2>&1 \
+	  || ! command -v Xvfb >/dev/null || ! command -v xwd >/dev/null \
+	  || ! command -v dbus-run-session >/dev/null; then \
+	  sudo=""; if [ "$$(id -u)" -ne 0 ]; then sudo="sudo"; fi; \
+	  $$sudo apt-get update -qq && $$sudo apt-get install -y -qq $(FG_TOOLS) >/dev/null; fi
+	INS_SIM_FLIGHTGEAR=1 INS_SIM_FLIGHTGEAR_SESSIONS=$(SESSIONS) INS_SIM_SCREENSHOT=docs/flightgear.png \
+	  $(BIN)/python -m pytest -q -rs -s tests/test_flightgear.py $(PYTEST_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

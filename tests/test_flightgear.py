@@ -24,6 +24,7 @@ import socket
 import struct
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -34,6 +35,7 @@ from fake_flightgear import free_port_pair
 from flights import SCENARIOS, flown
 
 from ins_sim.files import tables
+from ins_sim.live import link
 
 FGFS = shutil.which("fgfs") or shutil.which("/usr/games/fgfs")
 TOOLS = {"fgfs": FGFS, **{t: shutil.which(t) for t in ("Xvfb", "dbus-run-session", "xwd")}}
@@ -50,7 +52,7 @@ pytestmark = [
         "of software rendering that needs the machine to itself; beside the rest of the suite "
         "fgfs stalled for minutes while loading scenery",
     ),
-    pytest.mark.xdist_group("flightgear"),
+    pytest.mark.xdist_group("bikf-circuit"),
 ]
 BIKF = SCENARIOS / "bikf-circuit.yaml"
 ANSWER_S = 600.0
@@ -78,6 +80,23 @@ parking brake is /sim/model/c172p/brake-parking (or the chocks), which its syste
 copied to /controls/engines/engine/throttle (a value set there directly is overwritten)."""
 HAND_SPEED = 5.0
 """The hand-flown run's pace (36 s of alignment)."""
+SESSIONS = int(os.environ.get("INS_SIM_FLIGHTGEAR_SESSIONS", "1"))
+"""How many 10-minute hand flights ``test_hand_flights_survive`` flies one after another
+(``make test-flightgear SESSIONS=10`` for the issue's count)."""
+AS_BEFORE = os.environ.get("INS_SIM_FLIGHTGEAR_BEFORE") == "1"
+"""Fly the sessions as before: fgfs started as ``fly`` printed it before its hint (shader
+effects on), and a fall of fgfs ends the session (before the pause, the flight ended when
+FlightGear was silent for 10 s)."""
+SESSION_S = 600.0
+"""A session: the scenario's 180 s of alignment and 420 s of flight, at real time."""
+LATE_S = 900.0
+"""A session not over this long after its end is lost (FlightGear never came back)."""
+HUNG_S = 120.0
+"""fgfs that has not answered its property server this long has hung (seen here: a frame of
+llvmpipe's that never ends, a rasteriser thread busy in its generated code for minutes): the
+person restarts it, as the paused flight asks."""
+PITCH_DEG = 6.0
+"""The hand holds this pitch in the climb."""
 ON_TRACK_M = 15.0
 """FlightGear reports the position of the last packet it has read: within one packet of the
 track's rows at 10x (0.17 s of flight, 8.5 m at 50 m/s) plus its frame's lag."""
@@ -181,7 +200,76 @@ def read_xwd(path):
     )
 
 
-@pytest.fixture(scope="module")
+HINT_FLAGS = tuple(w.rstrip(":,") for w in link.NO_GPU_HINT.split() if w.startswith("--"))
+"""The flags of the hint ``fly`` prints under the fgfs command line, as a student adds them."""
+
+
+def _fgfs_words(port, telnet, shaders=False, geometry=True):
+    """The fgfs command line: the one ``fly --pilot fgfs`` prints (link.fgfs_command) with
+    NO_SHADERS and a WIDTH x HEIGHT window, made headless and light (docs/flightgear.md), with
+    its property server on ``telnet``; without ``geometry`` the printed hint's flags instead
+    of NO_SHADERS and the window (a student's start), and with ``shaders`` neither (fgfs as
+    ``fly`` printed it before the hint)."""
+    if shaders:
+        options = ()
+    elif geometry:
+        options = (f"--geometry={WIDTH}x{HEIGHT}", *NO_SHADERS)
+    else:
+        options = HINT_FLAGS
+    return [
+        "dbus-run-session",
+        "--",
+        FGFS,
+        "--aircraft=c172p",
+        "--fdm=null",
+        f"--native-fdm=socket,in,60,127.0.0.1,{port},udp",
+        f"--native-ctrls=socket,out,50,127.0.0.1,{port + 1},udp",
+        f"--telnet=socket,bi,10,127.0.0.1,{telnet},tcp",
+        "--lat=63.98504419",
+        "--lon=-22.59238152",
+        "--heading=270.02",
+        "--timeofday=noon",
+        "--disable-terrasync",
+        "--disable-real-weather-fetch",
+        "--disable-sound",
+        *options,
+        *LIGHT_SCENERY,
+    ]
+
+
+def _start_fgfs(env, port, telnet, log, shaders=False, geometry=True):
+    """fgfs started (a session leader, its output appended to ``log``)."""
+    return subprocess.Popen(
+        _fgfs_words(port, telnet, shaders, geometry),
+        env=env,
+        stdout=log.open("a"),
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+
+
+def _wait_listening(fgfs, telnet, log, deadline):
+    """Until fgfs's property server listens (it answers later: PropertyServer.get)."""
+    while True:
+        assert fgfs.poll() is None, f"fgfs exited ({fgfs.returncode}); see {log}"
+        try:
+            with socket.create_connection(("127.0.0.1", telnet), timeout=1.0):
+                return
+        except OSError:
+            assert time.monotonic() < deadline, f"fgfs never listened; see {log}"
+            time.sleep(0.5)
+
+
+def _start_xvfb(display):
+    return subprocess.Popen(
+        ["Xvfb", display, "-screen", "0", f"{WIDTH}x{HEIGHT}x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+
+
+@pytest.fixture
 def flightgear(tmp_path_factory):
     """A headless fgfs reading FDM packets on a port, sending its controls to port + 1, its
     property server on a third, and the replay of bikf-circuit started the moment it listens;
@@ -194,51 +282,14 @@ def flightgear(tmp_path_factory):
     port = free_port_pair()
     telnet = free_port_pair()
     env = dict(os.environ, DISPLAY=display, HOME=str(HOME))
-    xvfb = subprocess.Popen(
-        ["Xvfb", display, "-screen", "0", f"{WIDTH}x{HEIGHT}x24", "-nolisten", "tcp"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
+    xvfb = _start_xvfb(display)
     log = tmp / "fgfs.log"
     fgfs = replay = None
     try:
         time.sleep(1.0)
-        fgfs = subprocess.Popen(
-            [
-                "dbus-run-session",
-                "--",
-                FGFS,
-                "--aircraft=c172p",
-                "--fdm=null",
-                f"--native-fdm=socket,in,60,127.0.0.1,{port},udp",
-                f"--native-ctrls=socket,out,50,127.0.0.1,{port + 1},udp",
-                f"--telnet=socket,bi,10,127.0.0.1,{telnet},tcp",
-                "--lat=63.98504419",
-                "--lon=-22.59238152",
-                "--heading=270.02",
-                "--timeofday=noon",
-                "--disable-terrasync",
-                "--disable-real-weather-fetch",
-                "--disable-sound",
-                f"--geometry={WIDTH}x{HEIGHT}",
-                *NO_SHADERS,
-                *LIGHT_SCENERY,
-            ],
-            env=env,
-            stdout=log.open("w"),
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
+        fgfs = _start_fgfs(env, port, telnet, log)
         deadline = time.monotonic() + ANSWER_S
-        while True:  # its property server listens: start streaming
-            assert fgfs.poll() is None, f"fgfs exited ({fgfs.returncode}); see {log}"
-            try:
-                with socket.create_connection(("127.0.0.1", telnet), timeout=1.0):
-                    break
-            except OSError:
-                assert time.monotonic() < deadline, f"fgfs never listened; see {log}"
-                time.sleep(0.5)
+        _wait_listening(fgfs, telnet, log, deadline)
         replay = _ins_sim(
             "replay", str(run_dir), "--fgfs", str(port), "--speed", f"{REPLAY_SPEED:g}"
         )
@@ -385,3 +436,166 @@ def test_flightgear_shows_a_replay_and_flies_the_projects_aircraft(flightgear, t
     if os.environ.get("INS_SIM_SCREENSHOT"):
         shutil.copyfile(png, os.environ["INS_SIM_SCREENSHOT"])
     assert image.shape == (HEIGHT, WIDTH, 3) and image.std() > 10.0, "a picture, not a blank"
+
+
+class Hand:
+    """The person at FlightGear's controls, through its property server once a second: brakes
+    off and full throttle once the alignment is over (again after each restart of fgfs, which
+    starts with its parking brake set and its throttle closed), then wings held level and the
+    pitch near PITCH_DEG with aileron and elevator, from the attitude FlightGear shows."""
+
+    def __init__(self):
+        self.server = None
+        self.released = False
+
+    def connect(self, telnet):
+        """Reconnect to a (re)started fgfs's property server; False while it does not answer."""
+        server = None
+        try:
+            server = PropertyServer(telnet, timeout_s=5.0)
+            server.get("/sim/time/elapsed-sec")
+        except OSError:
+            if server is not None:
+                server.close()
+            return False
+        self.close()
+        self.server, self.released = server, False
+        return True
+
+    def fly(self, alignment_over):
+        """One look at the instruments and, once the alignment is over, one move of the stick;
+        False if fgfs did not answer."""
+        if self.server is None:
+            return False
+        try:
+            if not alignment_over:
+                self.server.get("/sim/time/elapsed-sec")
+                return True
+            if not self.released:
+                for prop, value in C172P_TAKEOFF:
+                    self.server.set(prop, value)
+                self.released = True
+            attitude = self.server.ls("/orientation")
+            roll_deg, pitch_deg = float(attitude["roll-deg"]), float(attitude["pitch-deg"])
+            aileron = np.clip(-0.02 * roll_deg, -0.2, 0.2)
+            elevator = np.clip(-0.1 + 0.01 * (pitch_deg - PITCH_DEG), -0.3, 0.1)
+            self.server.set("/controls/flight/aileron", f"{aileron:.3f}")
+            self.server.set("/controls/flight/elevator", f"{elevator:.3f}")
+        except OSError:
+            return False
+        return True
+
+    def close(self):
+        if self.server is not None:
+            self.server.close()
+            self.server = None
+
+
+def _lines_of(process):
+    """The lines ``process`` prints, gathered by a thread as they come."""
+    lines = []
+
+    def gather():
+        for line in process.stdout:
+            lines.append(line.rstrip("\n"))
+
+    threading.Thread(target=gather, daemon=True).start()
+    return lines
+
+
+def _session(tmp, n):
+    """One hand flight of SESSION_S at real time from a fresh fgfs started as a student starts
+    it (the printed command and hint), restarted whenever it falls or hangs (unless
+    AS_BEFORE: the command as printed before the hint, and a fall ends it); {falls,
+    pauses, end, problem, t_s, wall_s, said}, falls as (wall s, "crashed" or "hung")."""
+    display, port, telnet = _free_display(), free_port_pair(), free_port_pair()
+    env = dict(os.environ, DISPLAY=display, HOME=str(HOME))
+    (HOME / ".fgfs" / "fgfs_lock.pid").unlink(missing_ok=True)
+    log = tmp / f"fgfs-{n}.log"
+    run_dir = tmp / f"hand-{n}"
+    xvfb = _start_xvfb(display)
+    fgfs = hand = None
+    pilot = Hand()
+    falls, said = [], []
+    start_s = time.monotonic()
+    try:
+        time.sleep(1.0)
+        fgfs = _start_fgfs(env, port, telnet, log, shaders=AS_BEFORE, geometry=False)
+        started_s = answered_s = None
+        _wait_listening(fgfs, telnet, log, start_s + ANSWER_S)
+        after_alignment_s = SESSION_S - 180.0  # bikf-circuit's align_s
+        hand = _ins_sim(
+            "fly", str(BIKF), "--pilot", "fgfs", "--fgfs", str(port),
+            "--duration-s", f"{after_alignment_s:g}", "--out", str(run_dir),
+        )  # fmt: skip
+        said = _lines_of(hand)
+        started_s = time.monotonic()
+        while hand.poll() is None:
+            now_s = time.monotonic()
+            silent_s = now_s - (answered_s or started_s)
+            hung = silent_s > (HUNG_S if answered_s else ANSWER_S)
+            if fgfs.poll() is not None or hung:
+                falls.append((round(now_s - start_s), "hung" if fgfs.poll() is None else "crashed"))
+                pilot.close()
+                _end_group(fgfs)
+                if AS_BEFORE:
+                    hand.send_signal(signal.SIGTERM)  # the flight ended here before the pause
+                    break
+                (HOME / ".fgfs" / "fgfs_lock.pid").unlink(missing_ok=True)
+                fgfs = _start_fgfs(env, port, telnet, log, geometry=False)
+                started_s, answered_s = time.monotonic(), None
+            elif now_s - start_s > SESSION_S + LATE_S:
+                hand.send_signal(signal.SIGTERM)
+                break
+            elif pilot.server is not None or pilot.connect(telnet):
+                if pilot.fly(any("alignment over" in line for line in said)):
+                    answered_s = time.monotonic()
+                else:
+                    pilot.close()
+            time.sleep(1.0)
+        hand.wait(60)
+    finally:
+        pilot.close()
+        if hand is not None and hand.poll() is None:
+            hand.kill()
+        for process in (fgfs, xvfb):
+            if process is not None:
+                _end_group(process)
+        (tmp / f"fly-{n}.txt").write_text("\n".join(said) + "\n")
+    settings = tables.read_json(run_dir / "run.json") if (run_dir / "run.json").exists() else {}
+    end = settings.get("end", {})
+    return {
+        "falls": falls,
+        "pauses": sum("the flight is paused" in line for line in said),
+        "end": end.get("reason", "nothing written"),
+        "problem": end.get("problem", ""),
+        "t_s": end.get("t_s", 0.0),
+        "wall_s": time.monotonic() - start_s,
+        "said": said,
+    }
+
+
+def test_hand_flights_survive_ten_minutes(tmp_path):
+    """SESSIONS hand flights of 10 minutes, each from a fresh fgfs, one after another: each
+    must end at its duration, its whole 600 s flown (fgfs restarted whenever it falls, as the
+    paused flight asks), unless AS_BEFORE, which counts how many survive as before."""
+    flown("bikf-circuit")  # the scenario's settling compiled before the first fgfs
+    HOME.mkdir(parents=True, exist_ok=True)
+    sessions = []
+    for n in range(SESSIONS):
+        sessions.append(_session(tmp_path, n))
+        s = sessions[-1]
+        print(f"session {n}: {s['end']} at {s['t_s']:.1f} s, {s['wall_s']:.0f} s of wall time, "
+              f"{s['pauses']} pauses, fgfs fell {s['falls']}", flush=True)  # fmt: skip
+    print(f"\n{'before' if AS_BEFORE else 'now'}: {SESSIONS} hand flights of {SESSION_S:g} s")
+    print(" n  end       flown_s  wall_s  pauses  fgfs fell (s of wall time, how)")
+    for n, s in enumerate(sessions):
+        print(
+            f"{n:2d}  {s['end']:8s}  {s['t_s']:7.1f}  {s['wall_s']:6.0f}  {s['pauses']:6d}  "
+            f"{s['falls'] or '-'}"
+        )
+    survived = [s["end"] == "duration" and s["t_s"] >= SESSION_S - 1.0 for s in sessions]
+    print(f"survived: {sum(survived)} of {SESSIONS}")
+    if not AS_BEFORE:
+        lost = [(n, s["end"], s["problem"], s["said"][-5:]) for n, s in enumerate(sessions)]
+        assert all(survived), [loss for loss, ok in zip(lost, survived) if not ok]

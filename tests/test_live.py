@@ -282,6 +282,60 @@ def test_flightgear_falling_silent_pauses_the_flight_and_a_restart_resumes_it(tm
     _check_hand_flown(tmp_path / "hand", "fgfs")
 
 
+def _flightgear_restarted_in_flight(port, packet, over, done):
+    """A FlightGear that sends ``packet`` until ``over`` is set (the alignment's end), falls
+    silent for 0.6 s (wall), then comes back as a new fgfs does: its own start's controls
+    (throttle closed, parking brake set) for 0.3 s, then ``packet`` again (the person moving
+    the controls) until ``done`` is set."""
+    with FakeFlightGear(port, controls=packet):
+        over.wait(60)
+    time.sleep(0.6)
+    with FakeFlightGear(port, controls=ctrls_packet(throttle=0.0, brakes=1.0)) as fg:
+        time.sleep(0.3)
+        fg.controls = packet
+        done.wait(60)
+
+
+@pytest.mark.slow
+@GROUP
+def test_a_restarted_flightgear_s_own_controls_wait_for_the_person(tmp_path):
+    """FlightGear falls in the hand-flown part and a new fgfs answers with its start's
+    controls (throttle closed, brakes set): the flight goes on with the controls it had until
+    FlightGear's change, so the run is byte for byte the take-off flown without the pause (the
+    new fgfs's controls taken at once would close the throttle and set the brakes for about
+    9 s of the 18)."""
+    port = free_port_pair()
+    packet = ctrls_packet(aileron=0.05, elevator=-0.15, rudder=0.05, throttle=1.0, brakes=0.0)
+    over, done = threading.Event(), threading.Event()
+    fake = threading.Thread(target=_flightgear_restarted_in_flight, args=(port, packet, over, done))
+    fake.start()
+    lines = []
+
+    def say(line):
+        lines.append(line)
+        if line.startswith("alignment over"):
+            over.set()
+
+    try:
+        flight = fly_live(
+            load_scenario(BIKF),
+            fgfs=str(port),
+            speed=SPEED,
+            pilot="fgfs",
+            duration_s=HAND_S,
+            say=say,
+            controls_lost_s=0.2,
+        )
+    finally:
+        over.set()
+        done.set()
+        fake.join(10)
+    write_flight(flight, tmp_path / "hand")
+    _check_hand_flown(tmp_path / "hand", "fgfs")
+    text = "\n".join(lines)
+    assert "with the controls it had until you move one in FlightGear" in text, text
+
+
 @GROUP
 def test_a_sigterm_while_paused_ends_the_run_and_keeps_it(tmp_path):
     port = free_port_pair()

@@ -14,7 +14,9 @@ wall time has quit or fallen (fgfs without a graphics card can crash, docs/fligh
 flight pauses there, its clock held (no sample is flown, so the run's bytes are those of a
 flight without the pause), the held state still sent so that a restarted FlightGear shows the
 aircraft where it is, until FlightGear's controls come again; Ctrl-C or SIGTERM while paused
-ends the run, kept.
+ends the run, kept. After a pause the flight goes on with the controls it had when it paused
+until one of FlightGear's changes: a restarted fgfs sends its own start (throttle closed,
+parking brake set), which would otherwise cut the engine of an aircraft in the air.
 """
 
 import time
@@ -56,6 +58,7 @@ class FlightGearCockpit:
         self.restart = restart
         self._last_packet_s = None
         self._controls = Controls()
+        self._held = self._answered = None  # the controls held after a pause, and FlightGear's
         self._send_state = self._stopped = self._say = self._resumed = None
 
     def begin(self, fdm, send_state, stopped, say, resumed):
@@ -93,8 +96,9 @@ class FlightGearCockpit:
         return None
 
     def controls(self):
-        """The person's latest controls (flight.hand.Controls)."""
-        return self._controls
+        """The person's latest controls (flight.hand.Controls): those held since a pause until
+        FlightGear's change."""
+        return self._controls if self._held is None else self._held
 
     def tick(self, state, t_s):
         """Read FlightGear's packets, pausing while it is silent; the reason to end the run
@@ -103,6 +107,8 @@ class FlightGearCockpit:
         if self.receiver.poll():
             self._last_packet_s = now
             self._controls = controls_of(self.receiver.latest)
+            if self._held is not None and self._controls != self._answered:
+                self._held = None  # the person moved a control: FlightGear's from now on
         elif now - self._last_packet_s > self.lost_s:
             return self._pause(t_s)
         return None
@@ -117,12 +123,20 @@ class FlightGearCockpit:
             + "\nand the flight goes on; Ctrl-C ends it here, kept"
         )
         since_s = self.clock()
+        held = self.controls()
         stop = self._wait(f"paused at t = {t_s:.1f} s: still waiting for FlightGear's controls")
         if stop:
             return stop
         self._resumed()
+        if self._controls != held:
+            self._held, self._answered = held, self._controls
         say(
             f"FlightGear answered after {self._last_packet_s - since_s:.0f} s: the flight goes "
             f"on from t = {t_s:.1f} s"
+            + (
+                ", with the controls it had until you move one in FlightGear"
+                if self._held is not None
+                else ""
+            )
         )
         return None

@@ -11,9 +11,9 @@ filter; the issue's bar is 90 % of the times. The preset's scale factors and mis
 every run, which the averaged NEES's band does not describe (the last test checks the whole
 preset otherwise). The attitude's whole-flight share is a strict
 xfail: from the end of the alignment until the heading has converged from the alignment's
-7.5 deg sigma (about 300 s, past the climb), its averaged NEES runs near 3.8 against the
+7.5 deg sigma (about 300 s, past the climb), its averaged NEES runs at 3.2-3.7 against the
 band's 3.35, the excess traced to the large initial heading error (docs/filter.md, "Limits");
-after 560 s it is inside at 96.5 % of the times."""
+after 560 s it is inside at 96.6 % of the times."""
 
 import json
 
@@ -81,7 +81,7 @@ def test_the_attitude_nees_inside_its_band_once_the_heading_has_converged(matche
 @pytest.mark.xfail(
     strict=True,
     reason="the heading's convergence from the fine alignment's 7.5 deg sigma: the attitude "
-    "NEES near 3.8 against the band's 3.35 for about 300 s, inside 79 % of the whole flight "
+    "NEES at 3.2-3.7 against the band's 3.35 for about 300 s, inside 81 % of the whole flight "
     "(docs/filter.md, 'Limits')",
 )
 def test_the_attitude_nees_inside_its_band_over_the_whole_flight(matched):

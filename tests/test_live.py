@@ -234,9 +234,9 @@ def test_flying_from_a_fake_flightgear_cockpit(tmp_path):
     _check_hand_flown(tmp_path / "hand", "fgfs")
 
 
-def _fly_from_cockpit(port, say, duration_s=None):
+def _fly_from_cockpit(port, say, duration_s=None, lost_s=0.5):
     """bikf-circuit flown live from FlightGear's cockpit at 127.0.0.1:port, SPEED times real
-    time, pausing after 0.5 s of FlightGear's silence."""
+    time, pausing after lost_s of FlightGear's silence."""
     return fly_live(
         load_scenario(BIKF),
         fgfs=str(port),
@@ -244,7 +244,7 @@ def _fly_from_cockpit(port, say, duration_s=None):
         pilot="fgfs",
         duration_s=duration_s,
         say=say,
-        controls_lost_s=0.5,
+        controls_lost_s=lost_s,
     )
 
 
@@ -317,15 +317,7 @@ def test_a_restarted_flightgear_s_own_controls_wait_for_the_person(tmp_path):
             over.set()
 
     try:
-        flight = fly_live(
-            load_scenario(BIKF),
-            fgfs=str(port),
-            speed=SPEED,
-            pilot="fgfs",
-            duration_s=HAND_S,
-            say=say,
-            controls_lost_s=0.2,
-        )
+        flight = _fly_from_cockpit(port, say, duration_s=HAND_S, lost_s=0.2)
     finally:
         over.set()
         done.set()

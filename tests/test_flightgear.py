@@ -102,12 +102,14 @@ ON_TRACK_M = 15.0
 track's rows at 10x (0.17 s of flight, 8.5 m at 50 m/s) plus its frame's lag."""
 WIDTH, HEIGHT = 1024, 768
 NO_SHADERS = (
+    "--texture-filtering=1",
     "--prop:/sim/rendering/shader-effects=false",
     "--prop:/sim/rendering/shaders/quality-level=0",
 )
-"""Without a graphics card Mesa's llvmpipe compiles FlightGear's shaders with LLVM, and that
-crashes fgfs (SIGSEGV in free() under llvm::VectorType::get, measured with gdb on Mesa with
-LLVM 15) within one to three minutes, packets or none; without shader effects it runs."""
+"""Without a graphics card Mesa's llvmpipe crashes fgfs (SIGSEGV in free() under
+llvm::VectorType::get, Mesa 22.3 with LLVM 15) within one to three minutes, packets or none,
+while it builds the fragment code of FlightGear's default 8x anisotropic texture filtering;
+with filtering 1 it runs (docs/flightgear.md), faster still without shader effects."""
 LIGHT_SCENERY = (
     "--disable-random-objects",
     "--disable-random-vegetation",
@@ -507,7 +509,8 @@ def _session(tmp, n):
     """One hand flight of SESSION_S at real time from a fresh fgfs started as a student starts
     it (the printed command and hint), restarted whenever it falls or hangs (unless
     AS_BEFORE: the command as printed before the hint, and a fall ends it); {falls,
-    pauses, end, problem, t_s, wall_s, said}, falls as (wall s, "crashed" or "hung")."""
+    pauses, end, problem, t_s, liftoff_s, wall_s, said}, falls as (wall s, "crashed" or
+    "hung"), liftoff_s the run's first lift-off (None: the aircraft never flew)."""
     display, port, telnet = _free_display(), free_port_pair(), free_port_pair()
     env = dict(os.environ, DISPLAY=display, HOME=str(HOME))
     (HOME / ".fgfs" / "fgfs_lock.pid").unlink(missing_ok=True)
@@ -570,6 +573,7 @@ def _session(tmp, n):
         "end": end.get("reason", "nothing written"),
         "problem": end.get("problem", ""),
         "t_s": end.get("t_s", 0.0),
+        "liftoff_s": (settings.get("liftoff") or {}).get("t_s"),
         "wall_s": time.monotonic() - start_s,
         "said": said,
     }
@@ -578,23 +582,29 @@ def _session(tmp, n):
 def test_hand_flights_survive_ten_minutes(tmp_path):
     """SESSIONS hand flights of 10 minutes, each from a fresh fgfs, one after another: each
     must end at its duration, its whole 600 s flown (fgfs restarted whenever it falls, as the
-    paused flight asks), unless AS_BEFORE, which counts how many survive as before."""
+    paused flight asks) with the aircraft off the ground, unless AS_BEFORE, which counts how
+    many survive as before."""
     flown("bikf-circuit")  # the scenario's settling compiled before the first fgfs
     HOME.mkdir(parents=True, exist_ok=True)
     sessions = []
     for n in range(SESSIONS):
         sessions.append(_session(tmp_path, n))
         s = sessions[-1]
-        print(f"session {n}: {s['end']} at {s['t_s']:.1f} s, {s['wall_s']:.0f} s of wall time, "
-              f"{s['pauses']} pauses, fgfs fell {s['falls']}", flush=True)  # fmt: skip
+        print(f"session {n}: {s['end']} at {s['t_s']:.1f} s, lift-off {s['liftoff_s']}, "
+              f"{s['wall_s']:.0f} s of wall time, {s['pauses']} pauses, fgfs fell {s['falls']}",
+              flush=True)  # fmt: skip
     print(f"\n{'before' if AS_BEFORE else 'now'}: {SESSIONS} hand flights of {SESSION_S:g} s")
-    print(" n  end       flown_s  wall_s  pauses  fgfs fell (s of wall time, how)")
+    print(" n  end       flown_s  liftoff_s  wall_s  pauses  fgfs fell (s of wall time, how)")
     for n, s in enumerate(sessions):
+        liftoff = "-" if s["liftoff_s"] is None else f"{s['liftoff_s']:.1f}"
         print(
-            f"{n:2d}  {s['end']:8s}  {s['t_s']:7.1f}  {s['wall_s']:6.0f}  {s['pauses']:6d}  "
-            f"{s['falls'] or '-'}"
+            f"{n:2d}  {s['end']:8s}  {s['t_s']:7.1f}  {liftoff:>9s}  {s['wall_s']:6.0f}  "
+            f"{s['pauses']:6d}  {s['falls'] or '-'}"
         )
-    survived = [s["end"] == "duration" and s["t_s"] >= SESSION_S - 1.0 for s in sessions]
+    survived = [
+        s["end"] == "duration" and s["t_s"] >= SESSION_S - 1.0 and s["liftoff_s"] is not None
+        for s in sessions
+    ]
     print(f"survived: {sum(survived)} of {SESSIONS}")
     if not AS_BEFORE:
         lost = [(n, s["end"], s["problem"], s["said"][-5:]) for n, s in enumerate(sessions)]

@@ -167,8 +167,9 @@ def fgfs_command(aircraft, address, start=None, controls=False):
 
 
 NO_GPU_HINT = (
-    "(without a graphics card add --prop:/sim/rendering/shader-effects=false: software "
-    "OpenGL crashes compiling FlightGear's shaders)"
+    "(without a graphics card add --texture-filtering=1 --prop:/sim/rendering/shader-effects"
+    "=false: software OpenGL crashes on FlightGear's 8x anisotropic texture filtering, and "
+    "draws faster without shader effects)"
 )
 """Printed under the command line (docs/flightgear.md, headless FlightGear)."""
 

@@ -1,9 +1,11 @@
 """``montecarlo RUN --gnss-settings``: each realization runs the matched filter on GNSS fixes
 drawn from its seed. consistency.csv's averaged NEES and NIS recomputed here by a direct loop
 over nav.aided.navigate_aided with the seeds docs/montecarlo.md states and this file's own
-error helper (tests/filter_mc.errors_of); the same bytes on one worker and two; a filter told
-a ten times better receiver than the one that drew the fixes reported outside its bands
-(the check can fail) while the matched one is inside; bad input one line, exit 2.
+error helper (tests/filter_mc.errors_of), and the innovations' autocorrelation of summary.json
+likewise; the same bytes on one worker and two; a filter told a ten times better receiver than
+the one that drew the fixes reported outside its bands (the check can fail) while the matched
+one is inside, and one fed Gauss-Markov errors it takes for white failing the whiteness
+check; bad input one line, exit 2.
 
 Stationary run of 60 s alignment and 40 s navigation, 1 Hz fixes, 8 realizations: at each of
 the 40 times the matched NIS lies inside its 95 % band with probability 0.95, so a share
@@ -63,6 +65,7 @@ def test_the_averaged_nees_and_nis_are_those_of_a_direct_loop(gnss_run, matched)
     t_rows = table["t_s"].to_numpy()
     nees = np.zeros((len(t_rows), 3))
     nis_sum, nis_n = np.zeros(len(t_rows)), np.zeros(len(t_rows))
+    lag_sums, squares, dof = np.zeros(10), 0.0, 0.0
     for k in range(N_RUNS):
         log = corrupt_log(ideal, errors, (SEED, k))
         fixes = simulate(truth, ideal, RECEIVER, np.random.SeedSequence([SEED, k], spawn_key=(9,)))
@@ -80,12 +83,23 @@ def test_the_averaged_nees_and_nis_are_those_of_a_direct_loop(gnss_run, matched)
             for b in range(3):
                 s = slice(3 * b, 3 * b + 3)
                 nees[g, b] += e[g, s] @ np.linalg.inv(P[s, s]) @ e[g, s] / N_RUNS
-        gnss = result.updates[result.updates["kind"] == "gnss"]
-        for t, value in zip(gnss["t_s"], gnss["nis"]):
+        is_gnss = (result.updates["kind"] == "gnss").to_numpy()
+        gnss = result.updates[is_gnss]
+        inside = []
+        for t, value, white, m in zip(
+            gnss["t_s"], gnss["nis"], result.innovations[is_gnss], gnss["dof"], strict=True
+        ):
             g = int(np.searchsorted(t_rows, t - 1e-9))
             if 0 < g < len(t_rows):
                 nis_sum[g] += value
                 nis_n[g] += 1
+                inside.append(white[:m])
+                dof += m
+        for a, w in enumerate(inside):  # each pair of updates of the grid, l apart
+            squares += w @ w
+            for lag in range(1, 11):
+                if a + lag < len(inside):
+                    lag_sums[lag - 1] += w @ inside[a + lag]
     for b, name in enumerate(("nees_position", "nees_velocity", "nees_attitude")):
         assert table[name].to_numpy() == pytest.approx(nees[:, b], rel=1e-6, abs=6e-5), name
     some = nis_n > 0
@@ -102,6 +116,35 @@ def test_the_averaged_nees_and_nis_are_those_of_a_direct_loop(gnss_run, matched)
     g = np.flatnonzero(some)[0]
     c = nis_n[g]  # the updates of the interval over all runs
     assert table["nis_high"].iloc[g] == pytest.approx(chi2.ppf(0.975, 6 * c) / c, 1e-4)
+    # the innovations' autocorrelation of summary.json, pooled over runs and components
+    white = tables.read_json(matched / "summary.json")["consistency"]["whiteness"]
+    assert white["lags"] == list(range(1, 11))
+    # (the direct loop agrees with the realizations to about 1e-8, as the NEES above)
+    assert white["autocorrelation"] == pytest.approx(lag_sums / squares, rel=1e-5, abs=1e-6)
+    assert white["bound"] == pytest.approx(1.96 / np.sqrt(dof), rel=1e-12)
+    assert np.sum(np.abs(white["autocorrelation"]) > white["bound"]) <= 1
+
+
+def test_a_filter_told_white_errors_fed_gauss_markov_ones_fails_the_whiteness_check(
+    gnss_run, tmp_path, capsys
+):
+    """Fixes with a Gauss-Markov error (tau 100 s, as large as the white part) the filter
+    takes for white noise of the same total sigma: successive innovations share it, so their
+    autocorrelation lies beyond its bound at every lag, while the matched one's does not."""
+    markov = GnssSettings(
+        sigma_m=(1.0, 1.6), vel_sigma_mps=0.05, markov_sigma_m=(1.0, 1.6), markov_tau_s=100.0
+    )
+    gnss_app.write_gnss(gnss_run, markov, seed=4, name="markov")
+    out = tmp_path / "markov"
+    args = ["--gnss-settings", "markov", "--gnss-sigma-m", "1.41,2.26", "--workers", "1"]
+    assert _montecarlo(gnss_run, out, *args) == 0
+    white = tables.read_json(out / "summary.json")["consistency"]["whiteness"]
+    # every lag beyond its 95 % bound (the velocities' white innovations dilute the pooled
+    # value: 0.09-0.16 measured against 0.045); a white series has each one there at 2.5 %
+    assert all(rho > white["bound"] for rho in white["autocorrelation"]), white
+    printed = capsys.readouterr().out
+    assert "innovations' autocorrelation at lags 1-10: largest" in printed
+    assert "of 10 outside" in printed
 
 
 def test_same_bytes_on_one_worker_and_two(gnss_run, matched, tmp_path):

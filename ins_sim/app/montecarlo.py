@@ -329,7 +329,9 @@ def monte_carlo(
         if receiver is not None:
             averaged = consistency.table(extra, log.t_s[n_align])
             checked = tables.as_written(averaged, consistency.decimals())
-            summary["consistency"] = consistency.summary_of(checked, n_runs, errors)
+            summary["consistency"] = consistency.summary_of(
+                checked, n_runs, errors, consistency.whiteness(extra)
+            )
         files = {
             "stats.csv": tables.format_csv(stats, statistics.decimals()),
             "runs.parquet": statistics.parquet_bytes(statistics.runs_table(series, drawn)),

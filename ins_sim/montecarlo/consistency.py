@@ -2,7 +2,12 @@
 NEES of the filter's position, velocity and attitude errors over the N realizations and the
 averaged NIS of the GNSS updates since the previous grid time, each with its chi^2 band of
 probability analysis.consistency.PROBABILITY (Bar-Shalom, Li and Kirubarajan 2001, section
-5.4), and the share of the times each lies inside (summary.json).
+5.4), and the share of the times each lies inside (summary.json). summary.json also gets the
+whitened GNSS innovations' autocorrelation at the lags of realization.LAGS, pooled over the
+runs, the updates and their components (whiteness): r_l = sum w_k . w_(k+l) over sum
+w_k . w_k, the sample autocorrelation of a series of zero mean (Box and Jenkins, Time Series
+Analysis, 1976, chapter 2), with its 95 % bound 1.96/sqrt(D) for white innovations, D the
+degrees of freedom of all the updates of all the runs (Bar-Shalom et al., section 5.4).
 
 Columns: t_s (the filter's covariance point, s), nav_time_s; nees_position, nees_velocity,
 nees_attitude (each of 3 degrees of freedom, so one band nees_low, nees_high: chi^2(3 N) over
@@ -18,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from ins_sim.analysis.consistency import PROBABILITY, averaged_band, share_inside
-from ins_sim.montecarlo.realization import CONSISTENCY
+from ins_sim.montecarlo.realization import CONSISTENCY, LAGS
 from ins_sim.sensors.error_model import SIGNED
 
 NEES = ("nees_position", "nees_velocity", "nees_attitude")
@@ -52,6 +57,19 @@ def table(extra, nav_t0_s):
     return pd.DataFrame(out)
 
 
+def whiteness(extra):
+    """{lags, autocorrelation, bound} of every realization's CONSISTENCY columns, extra
+    (N, G, len(CONSISTENCY)), summed in the order of the realizations' numbers; None without
+    an update."""
+    column = {name: extra[:, :, k] for k, name in enumerate(CONSISTENCY)}
+    squares = float(column["white_sq"].sum())
+    dof = float(column["nis_dof"].sum())
+    if dof == 0.0 or squares == 0.0:
+        return None
+    rho = [float(column[f"white_lag_{lag}"].sum()) / squares for lag in LAGS]
+    return {"lags": list(LAGS), "autocorrelation": rho, "bound": 1.96 / float(np.sqrt(dof))}
+
+
 def decimals():
     """Digits after the point of each column of table's."""
     names = (*NEES, "nees_low", "nees_high", "nis_gnss", "nis_low", "nis_high", "nis_updates")
@@ -68,16 +86,17 @@ def shares(frame):
     return out
 
 
-def summary_of(frame, n_runs, errors):
+def summary_of(frame, n_runs, errors, white=None):
     """summary.json's consistency entry; ``errors`` the SensorErrors of the realizations,
     whose nonzero error_model.SIGNED settings it names, in the settings' order: every run
     applies them as they are, so the runs share an error and the averaged NEES is not the
-    chi^2 test (docs/filter.md)."""
+    chi^2 test (docs/filter.md); ``white`` whiteness's entry."""
     return {
         "probability": PROBABILITY,
         "runs": n_runs,
         "nees_band": [float(frame["nees_low"].iloc[0]), float(frame["nees_high"].iloc[0])],
         "share_inside": shares(frame),
+        "whiteness": white,
         "same_in_every_run": [
             f.name for f in fields(errors) if f.name in SIGNED and np.any(getattr(errors, f.name))
         ],
@@ -96,6 +115,15 @@ def lines(entry):
         band = f" [{low:.3f}, {high:.3f}]" if name in NEES else ""
         shown = "no update" if share is None else f"{100 * share:.1f} %"
         out.append(f"  averaged {name.replace('_', ' ')}{band}: {shown}")
+    white = entry.get("whiteness")
+    if white is not None:
+        rho, bound = np.abs(white["autocorrelation"]), white["bound"]
+        lags = white["lags"]
+        out.append(
+            f"  innovations' autocorrelation at lags {lags[0]}-{lags[-1]}: largest "
+            f"{rho.max():.4f} against the 95 % bound {bound:.4f}, {int(np.sum(rho > bound))} of "
+            f"{len(lags)} outside"
+        )
     if entry["same_in_every_run"]:
         out.append(
             f"note: {', '.join(entry['same_in_every_run'])} are the same in every run (settings, "

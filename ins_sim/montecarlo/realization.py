@@ -48,12 +48,16 @@ ALTIMETER_CHILD = len(STREAMS)
 """spawn_key of the altimeter noise's SeedSequence, the child after the sensors' streams."""
 GNSS_CHILD = ALTIMETER_CHILD + 1
 """spawn_key of the GNSS errors' SeedSequence, the child after the altimeter's."""
+LAGS = tuple(range(1, 11))
+"""The lags (in GNSS updates) of the innovations' autocorrelation."""
 CONSISTENCY = ("t_cov_s", "nees_position", "nees_velocity", "nees_attitude", "nis_sum")
-CONSISTENCY += ("nis_count", "nis_dof")
+CONSISTENCY += ("nis_count", "nis_dof", "white_sq", *(f"white_lag_{lag}" for lag in LAGS))
 """The columns an aided realization appends to its errors on the grid: the time of the
 filter's covariance point used at the grid row (the latest at or before it, s), the NEES of
-the position, velocity and attitude errors there, and the sum, number and total degrees of
-freedom of the NIS of the GNSS updates since the previous grid row."""
+the position, velocity and attitude errors there, the sum, number and total degrees of
+freedom of the NIS of the GNSS updates since the previous grid row, and of those updates'
+whitened innovations w_k (unit covariance for a consistent filter) the sum of w_k . w_k and,
+for each lag l of LAGS, of w_k . w_(k+l) (the update l later, if it falls in the grid too)."""
 
 
 @dataclass(frozen=True)
@@ -170,12 +174,18 @@ def _consistency(campaign, result):
     for b in range(3):
         block = slice(3 * b, 3 * b + 3)
         out[:, 1 + b] = nees(e[:, block], P[:, block, block])
-    updates = result.updates[result.updates["kind"] == "gnss"]
+    gnss = (result.updates["kind"] == "gnss").to_numpy()
+    updates = result.updates[gnss]
     where = np.searchsorted(t_grid, updates["t_s"].to_numpy(), side="left")
     keep = (where > 0) & (where < len(t_grid))
     np.add.at(out[:, 4], where[keep], updates["nis"].to_numpy()[keep])
     np.add.at(out[:, 5], where[keep], 1.0)
     np.add.at(out[:, 6], where[keep], updates["dof"].to_numpy(dtype=np.float64)[keep])
+    white = np.nan_to_num(result.innovations[gnss][keep])  # NaN past an update's dof
+    slots = where[keep]
+    np.add.at(out[:, 7], slots, np.sum(white * white, axis=1))
+    for k, lag in enumerate(LAGS):
+        np.add.at(out[:, 8 + k], slots[:-lag], np.sum(white[:-lag] * white[lag:], axis=1))
     return out
 
 

@@ -6,7 +6,8 @@ realization, montecarlo.realization).
 
 At each time the averaged NEES of N runs (3 degrees of freedom each) lies inside its chi^2
 95 % band (Bar-Shalom et al. 2001, section 5.4) with probability 0.95 for a consistent
-filter; the issue's bar is 90 % of the times. The preset's scale factors and misalignments
+filter; the issue's bar is 90 % of the times. The whitened innovations' autocorrelation at
+lags 1-10 lies within its 95 % bound 1.96/sqrt(N K m). The preset's scale factors and misalignments
 (300 ppm, 0.3 mrad) are left out of the matched model: montecarlo applies the same ones to
 every run, which the averaged NEES's band does not describe (the last test checks the whole
 preset otherwise). The attitude's whole-flight share is a strict
@@ -17,6 +18,7 @@ after 560 s it is inside at 96.6 % of the times."""
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 from flights import flown
@@ -56,7 +58,7 @@ def _consistency(run_dir, out, errors, n_runs):
         gnss_settings=GnssSettings(),
     )
     table = pd.read_csv(out / "consistency.csv")
-    return result.summary["consistency"]["share_inside"], table
+    return result.summary["consistency"], table
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +69,17 @@ def matched(tmp_path_factory):
 
 @pytest.mark.parametrize("name", ["nees_position", "nees_velocity", "nis_gnss"])
 def test_the_averaged_nees_and_nis_inside_their_bands(matched, name):
-    shares, _ = matched
+    shares = matched[0]["share_inside"]
     assert shares[name] >= 0.9, json.dumps(shares)
+
+
+def test_the_innovations_are_white(matched):
+    """The whitened GNSS innovations' autocorrelation at lags 1-10 (montecarlo.consistency,
+    pooled over the 200 runs): at most one lag outside its 95 % bound, none beyond 99.9 %."""
+    white = matched[0]["whiteness"]
+    rho, bound = np.abs(white["autocorrelation"]), white["bound"]
+    assert white["lags"] == list(range(1, 11))
+    assert np.sum(rho > bound) <= 1 and np.all(rho < bound * 3.29 / 1.96), white
 
 
 def test_the_attitude_nees_inside_its_band_once_the_heading_has_converged(matched):
@@ -85,7 +96,7 @@ def test_the_attitude_nees_inside_its_band_once_the_heading_has_converged(matche
     "(docs/filter.md, 'Limits')",
 )
 def test_the_attitude_nees_inside_its_band_over_the_whole_flight(matched):
-    shares, _ = matched
+    shares = matched[0]["share_inside"]
     assert shares["nees_attitude"] >= 0.9, json.dumps(shares)
 
 

@@ -247,11 +247,11 @@ FLIGHT_RUNS = 60
 FLIGHT_NOISE = GnssNoise(2.1, 3.6, 0.05, lever_arm_m=(0.5, 2.0, 1.0), latency_s=0.05)
 
 
-@pytest.fixture(scope="module")
-def flight_mc():
+def _flight_mc(relinearize):
     """60 runs of tests/aided_flight.py's rest_then_flight (180 s at rest, a 40 s run-up to
     60 m/s, S-turns) with ERRORS and 1 Hz fixes, the filter aligned from the analytic
-    alignment: errors and covariances after the alignment."""
+    alignment (once, or twice with ``relinearize``): errors and covariances after the
+    alignment."""
     log, truth = rest_then_flight(ALIGN_S, FLIGHT_S)
     gnss = GnssSettings(lever_arm_m=FLIGHT_NOISE.lever_arm_m, latency_s=FLIGHT_NOISE.latency_s)
     settings = FilterSettings(ERRORS, FLIGHT_NOISE)
@@ -262,10 +262,16 @@ def flight_mc():
         start = _start(
             np.random.default_rng(4000 + k), FLIGHT_LAT_DEG, FLIGHT_LON_DEG, FLIGHT_ALT_M
         )
-        e, P = _after_alignment(navigate_aided(bad, start, CONFIG, fixes, settings), truth)
+        result = navigate_aided(bad, start, CONFIG, fixes, settings, relinearize=relinearize)
+        e, P = _after_alignment(result, truth)
         errors.append(e)
         covariances.append(P)
     return np.stack(errors), np.stack(covariances)
+
+
+@pytest.fixture(scope="module")
+def flight_mc():
+    return _flight_mc(relinearize=True)
 
 
 @pytest.mark.slow
@@ -276,11 +282,19 @@ def test_the_flight_from_the_alignment_position_and_velocity_nees_in_band(flight
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="the heading's convergence from the fine alignment's 7.5 deg sigma in the run-up: "
-    "the attitude NEES peaks at 4.4 against the band's 3.65 (docs/filter.md, 'Limits')",
-)
 def test_the_flight_from_the_alignment_attitude_nees_in_band(flight_mc):
     values = _averaged_nees(flight_mc, "attitude")
     assert share_inside(values, averaged_band(FLIGHT_RUNS, 3)) >= 0.9, values
+
+
+@pytest.mark.slow
+def test_a_fine_alignment_linearised_once_is_overconfident_in_flight():
+    """The same runs with the fine alignment linearised once, at the analytic alignment's
+    heading, 7.5 deg off: the lever arm's heading at rest moves the estimate by degrees while
+    the covariance keeps the analytic attitude's axes, and after the alignment the attitude
+    NEES lies above its band much of the time (45 % measured; docs/filter.md, "Fine
+    alignment"): the check sees it."""
+    values = _averaged_nees(_flight_mc(relinearize=False), "attitude")
+    low, high = averaged_band(FLIGHT_RUNS, 3)
+    assert share_inside(values, (low, high)) < 0.75, values
+    assert np.mean(values > high) > 0.25, values

@@ -19,11 +19,13 @@ from scipy.stats import chi2
 from ins_sim.constants import DEG_RAD, HOUR_S, IMU_RATE_HZ, PPM, SQRT_HOUR_S
 from ins_sim.exceptions import InputError, Parameter, named
 from ins_sim.files import checks
+from ins_sim.files.imu_log import ImuLog
 from ins_sim.files.tables import NAV_COLUMNS
 from ins_sim.nav.alignment import align, check_stationary
 from ins_sim.nav.attitude import (
     angles_of,
     attitude_angles,
+    attitude_matrix,
     matmul_into,
     matrix_into,
     rotation_exp_into,
@@ -505,6 +507,29 @@ def _corrected_into(table, s, x, grid_rows, out):
         out[i, 6], out[i, 7], out[i, 8] = angles_of(M)
 
 
+def _aligned_attitude(log, start, config, fixes, settings, rate_hz, where, altimeter_m, increments):
+    """The attitude matrix L at the alignment's end of the fine alignment linearised at the
+    analytic alignment: navigate_aided over the alignment alone (its first n_align + 2
+    samples and the fixes up to then), once."""
+    keep = alignment_samples(config.align_s, rate_hz) + 2
+    short = ImuLog(log.t_s[:keep], log.omega_dps[:keep], log.f_mps2[:keep])
+    first = navigate_aided(
+        short,
+        start,
+        config,
+        fixes[fixes["t_s"].to_numpy() <= short.t_s[-1] + 1e-9],
+        replace(settings, smooth=False),
+        rate_hz=rate_hz,
+        where=where,
+        altimeter_m=None if altimeter_m is None else altimeter_m[:keep],
+        increments=increments,
+        relinearize=False,
+    )
+    row = first.navigation.frame.iloc[0]
+    angles = (np.radians(np.array([row[c]])) for c in ("psi_deg", "theta_deg", "gamma_deg"))
+    return attitude_matrix(*angles)[0]
+
+
 def navigate_aided(
     log,
     start,
@@ -517,6 +542,7 @@ def navigate_aided(
     altimeter_m=None,
     truth=None,
     increments="integrating",
+    relinearize=True,
 ):
     """Navigate a log with GNSS fixes through the error-state Kalman filter.
 
@@ -539,6 +565,10 @@ def navigate_aided(
         For the baro modes, the altimeter's heights at every sample time (m): a measurement
         of the height with the altimeter's noise, its constant bias a state (prior sigma the
         altimeter's bias_m).
+    relinearize : bool
+        With the fine alignment: run it twice, the second time linearised at the attitude the
+        first found at the alignment's end (docs/filter.md, "Fine alignment"); False: once,
+        linearised at the analytic alignment's.
 
     Returns
     -------
@@ -614,6 +644,10 @@ def navigate_aided(
             )
         alignment = align(omega_radps[:n_align], f_mps2[:n_align], lat)
         L0, v0 = alignment.L, np.zeros(3)
+        if relinearize:
+            L0 = _aligned_attitude(
+                log, start, config, fixes, settings, rate_hz, where, altimeter_m, increments
+            )
         P[0:9, 0:9] = (
             np.diag(
                 [START_SIGMA_M] * 3

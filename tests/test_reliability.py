@@ -515,8 +515,11 @@ def test_montecarlo_checks_the_altimeter_flags_as_navigate_does(rest, capsys, ru
 
 @pytest.mark.slow
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path):
+    # Python's own SIGINT handler, as under a terminal: a suite started as a shell's
+    # background job inherits SIGINT ignored, and the flight would then run to its end
     script = (
         "import signal, threading, os, sys\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "from ins_sim import cli\n"
         "threading.Timer(6.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
         f"sys.exit(cli.main(['fly', 'cruise-1h', '--out', {str(tmp_path / 'run')!r}]))\n"

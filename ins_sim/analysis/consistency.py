@@ -39,11 +39,13 @@ def share_inside(averaged, band):
 
 def autocorrelation(white, lags):
     """The sample autocorrelation of whitened innovations white (N runs, K times, m) at each
-    lag of ``lags``, pooled over runs and components: sum w(k) w(k + l) over sqrt(sum w(k)^2
-    sum w(k + l)^2). Returns (len(lags),) and the 95 % bound 1.96/sqrt(N K m)."""
-    w = np.asarray(white, dtype=float)
-    out = []
-    for lag in lags:
-        a, b = w[:, : w.shape[1] - lag], w[:, lag:]
-        out.append(float(np.sum(a * b) / np.sqrt(np.sum(a * a) * np.sum(b * b))))
-    return np.array(out), 1.96 / np.sqrt(w.shape[0] * w.shape[1] * w.shape[2])
+    lag of ``lags``, pooled over runs and components: sum w(k) . w(k + l) over sum w(k) . w(k),
+    the estimator of a zero-mean series (Box and Jenkins, Time Series Analysis, 1976, chapter
+    2), NaN entries (past an update's dimension) counted as zeros. Returns (len(lags),) and
+    the 95 % bound 1.96/sqrt(D), D the finite entries (N K m when all are). The Monte Carlo
+    sums the same terms run by run (montecarlo.consistency.whiteness)."""
+    finite = np.isfinite(np.asarray(white, dtype=float))
+    w = np.where(finite, white, 0.0)
+    squares = np.sum(w * w)
+    rho = [float(np.sum(w[:, : w.shape[1] - lag] * w[:, lag:]) / squares) for lag in lags]
+    return np.array(rho), 1.96 / np.sqrt(np.count_nonzero(finite))

@@ -59,8 +59,9 @@ def table(extra, nav_t0_s):
 
 def whiteness(extra):
     """{lags, autocorrelation, bound} of every realization's CONSISTENCY columns, extra
-    (N, G, len(CONSISTENCY)), summed in the order of the realizations' numbers; None without
-    an update."""
+    (N, G, len(CONSISTENCY)), summed in the order of the realizations' numbers: the
+    estimator of analysis.consistency.autocorrelation from the runs' sums; None without an
+    update."""
     column = {name: extra[:, :, k] for k, name in enumerate(CONSISTENCY)}
     squares = float(column["white_sq"].sum())
     dof = float(column["nis_dof"].sum())

@@ -101,7 +101,7 @@ ON_TRACK_M = 15.0
 """FlightGear reports the position of the last packet it has read: within one packet of the
 track's rows at 10x (0.17 s of flight, 8.5 m at 50 m/s) plus its frame's lag."""
 WIDTH, HEIGHT = 1024, 768
-NO_SHADERS = (
+NO_GPU_FLAGS = (
     "--texture-filtering=1",
     "--prop:/sim/rendering/shader-effects=false",
     "--prop:/sim/rendering/shaders/quality-level=0",
@@ -208,14 +208,14 @@ HINT_FLAGS = tuple(w.rstrip(":,") for w in link.NO_GPU_HINT.split() if w.startsw
 
 def _fgfs_words(port, telnet, shaders=False, geometry=True):
     """The fgfs command line: the one ``fly --pilot fgfs`` prints (link.fgfs_command) with
-    NO_SHADERS and a WIDTH x HEIGHT window, made headless and light (docs/flightgear.md), with
+    NO_GPU_FLAGS and a WIDTH x HEIGHT window, made headless and light (docs/flightgear.md), with
     its property server on ``telnet``; without ``geometry`` the printed hint's flags instead
-    of NO_SHADERS and the window (a student's start), and with ``shaders`` neither (fgfs as
+    of NO_GPU_FLAGS and the window (a student's start), and with ``shaders`` neither (fgfs as
     ``fly`` printed it before the hint)."""
     if shaders:
         options = ()
     elif geometry:
-        options = (f"--geometry={WIDTH}x{HEIGHT}", *NO_SHADERS)
+        options = (f"--geometry={WIDTH}x{HEIGHT}", *NO_GPU_FLAGS)
     else:
         options = HINT_FLAGS
     return [

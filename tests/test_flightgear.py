@@ -35,6 +35,7 @@ from fake_flightgear import free_port_pair
 from flights import SCENARIOS, flown
 
 from ins_sim.files import tables
+from ins_sim.flight.scenario import load_scenario
 from ins_sim.live import link
 
 FGFS = shutil.which("fgfs") or shutil.which("/usr/games/fgfs")
@@ -524,9 +525,9 @@ def _session(tmp, n):
     try:
         time.sleep(1.0)
         fgfs = _start_fgfs(env, port, telnet, log, shaders=AS_BEFORE, geometry=False)
-        started_s = answered_s = None
+        answered_s = None
         _wait_listening(fgfs, telnet, log, start_s + ANSWER_S)
-        after_alignment_s = SESSION_S - 180.0  # bikf-circuit's align_s
+        after_alignment_s = SESSION_S - load_scenario(BIKF).align_s
         hand = _ins_sim(
             "fly", str(BIKF), "--pilot", "fgfs", "--fgfs", str(port),
             "--duration-s", f"{after_alignment_s:g}", "--out", str(run_dir),

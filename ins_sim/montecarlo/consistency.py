@@ -87,11 +87,11 @@ def shares(frame):
     return out
 
 
-def summary_of(frame, n_runs, errors, white=None):
+def summary_of(frame, n_runs, errors, white):
     """summary.json's consistency entry; ``errors`` the SensorErrors of the realizations,
     whose nonzero error_model.SIGNED settings it names, in the settings' order: every run
     applies them as they are, so the runs share an error and the averaged NEES is not the
-    chi^2 test (docs/filter.md); ``white`` whiteness's entry."""
+    chi^2 test (docs/filter.md); ``white`` whiteness's entry (None without an update)."""
     return {
         "probability": PROBABILITY,
         "runs": n_runs,
